@@ -1,0 +1,313 @@
+"""k-paths and band structures.
+
+A path is an ASE special-point string (``"GX"``, ``"GXWKGLUWLK"``, ``","`` for a
+jump), ``"auto"`` (the lattice's standard path, from ASE's Bravais-lattice
+analysis in the user's own orientation -- unlike ``seekpath.get_path``, which
+re-orients the cell), an :class:`ase.dft.kpoints.BandPath`, or explicit points
+``[("G", (0, 0, 0)), ("X", (0.5, 0, 0.5)), ...]`` in fractional reciprocal
+coordinates (``None`` between two points makes a jump).
+
+Bands are connected by eigenvector overlap, so a band index follows one branch
+through crossings; each point carries its own mode character (on FCC Gamma-X the
+TR branch ends at X as a pure rotation: labels are per point, not per branch).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .build import length_scale
+from .errors import GranphonError
+
+__all__ = ["BandStructure", "band_path", "band_structure", "connect_bands", "DEFAULT_PATHS"]
+
+#: One-direction paths used by the command line when no path is given: the paper's
+#: Gamma-X for FCC, and the analogous first segment for the other lattices.
+DEFAULT_PATHS = {"fcc": "GX", "bcc": "GH", "sc": "GX", "hcp": "GA"}
+
+
+def _scaled_cell(crystal):
+    from ase.cell import Cell
+
+    return Cell(crystal.cell / length_scale(crystal.atoms))
+
+
+def band_path(crystal, path="auto", npoints: int = 200):
+    """An :class:`ase.dft.kpoints.BandPath` in the crystal's own cell (metres).
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    path : str, BandPath or sequence of (label, fractional point) / None
+        See the module docstring.
+    npoints : int
+        Total number of k-points along the path (>= 2).
+
+    Raises
+    ------
+    GranphonError
+        Unknown special point, unusable path specification, too few points.
+    """
+    from ase.dft.kpoints import BandPath
+
+    try:
+        npoints = int(npoints)
+    except (TypeError, ValueError):
+        raise GranphonError(f"npoints must be an integer, got {npoints!r}") from None
+    if npoints < 2:
+        raise GranphonError(f"npoints must be at least 2, got {npoints}")
+    if isinstance(path, BandPath):
+        return BandPath(crystal.atoms.cell, path.kpts, path.special_points, path.path)
+    cell = _scaled_cell(crystal)
+    try:
+        lat = cell.get_bravais_lattice()
+        known = lat.get_special_points()
+    except Exception:  # noqa: BLE001 - ASE raises several types here
+        lat, known = None, {}
+    if isinstance(path, str):
+        spec = path.strip()
+        if spec.lower() == "auto":
+            if lat is None:
+                raise GranphonError(
+                    "no standard path is known for this cell: give explicit points, e.g. "
+                    "[('G', (0, 0, 0)), ('X', (0.5, 0, 0))]"
+                )
+            bp = cell.bandpath(npoints=npoints)
+        else:
+            from ase.dft.kpoints import parse_path_string
+
+            try:
+                names = [p for seg in parse_path_string(spec) for p in seg]
+            except Exception as exc:  # noqa: BLE001
+                raise GranphonError(f"cannot parse k-path {path!r}: {exc}") from None
+            special = cell.bandpath(npoints=2).special_points if lat is not None else {}
+            unknown = sorted(set(names) - set(special))
+            if unknown:
+                raise GranphonError(
+                    f"unknown special point(s) {unknown} in path {path!r} for this "
+                    f"{lat.name if lat is not None else 'cell'} lattice; known points: "
+                    f"{', '.join(sorted(special)) or 'none'} (or give explicit fractional points)"
+                )
+            bp = cell.bandpath(spec, npoints=npoints)
+    else:
+        special, names, current = {}, [], []
+        try:
+            for item in path:
+                if item is None:
+                    if current:
+                        names.append(current)
+                    current = []
+                    continue
+                label, point = item
+                point = np.asarray(point, float)
+                if point.shape != (3,) or not np.all(np.isfinite(point)):
+                    raise ValueError("each point needs three finite fractional coordinates")
+                label = str(label)
+                if label in special and not np.allclose(special[label], point):
+                    label = f"{label}'"
+                special[label] = point
+                current.append(label)
+        except (TypeError, ValueError) as exc:
+            raise GranphonError(
+                f"explicit path must be a sequence of (label, (f1, f2, f3)) pairs or None for a "
+                f"jump: {exc}"
+            ) from None
+        if current:
+            names.append(current)
+        if sum(len(s) for s in names) < 2:
+            raise GranphonError("an explicit path needs at least two points")
+        spec = ",".join("".join(s) if all(len(x) == 1 for x in s) else "".join(s) for s in names)
+        bp = cell.bandpath(spec, npoints=npoints, special_points=special)
+    return BandPath(crystal.atoms.cell, bp.kpts, bp.special_points, bp.path)
+
+
+def connect_bands(eigenvectors: np.ndarray, breaks=()) -> np.ndarray:
+    """Order of the bands at each point that follows eigenvector overlap.
+
+    Parameters
+    ----------
+    eigenvectors : ndarray (N, dof, nb)
+        Eigenvectors at consecutive points of a path (columns sorted by omega).
+    breaks : iterable of int
+        Indices where a new segment starts (a jump): ordering restarts by value.
+
+    Returns
+    -------
+    order : ndarray (N, nb) of int
+        ``omega[i, order[i]]`` is band-connected along the path.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    N, _, nb = eigenvectors.shape
+    order = np.empty((N, nb), int)
+    order[0] = np.arange(nb)
+    if N == 1:
+        return order
+    overlap = np.abs(np.einsum("kdi,kdj->kij", eigenvectors[:-1].conj(), eigenvectors[1:])) ** 2
+    breaks = set(int(b) for b in breaks)
+    for i in range(1, N):  # sequential by nature; each step is a tiny assignment problem
+        if i in breaks:
+            order[i] = np.arange(nb)
+            continue
+        rows, cols = linear_sum_assignment(-overlap[i - 1])
+        sigma = np.empty(nb, int)
+        sigma[rows] = cols
+        order[i] = sigma[order[i - 1]]
+    return order
+
+
+@dataclass
+class BandStructure:
+    """Frequencies and mode character along a k-path.
+
+    Attributes
+    ----------
+    path : ase.dft.kpoints.BandPath
+        The path in the crystal's cell (metres).
+    kpts : ndarray (N, 3)
+        Cartesian wave vectors, rad/m.
+    distance : ndarray (N,)
+        Cumulative path length, rad/m (jumps add nothing).
+    ticks : ndarray
+        Positions of the special points on ``distance``, rad/m.
+    tick_labels : list of str
+        Their labels (``"G"`` printed as Gamma by the plots; ``"X|U"`` at a jump).
+    omega : ndarray (N, nb)
+        Angular frequencies, rad/s; band ``b`` is connected by eigenvector overlap.
+    translational, longitudinal, axial : ndarray (N, nb)
+        Mode character (see :class:`granphon.dynamics.Modes`), in band order.
+    labels : ndarray of str (N, nb)
+        The paper's mode labels, per point.
+    eigenvectors : ndarray (N, 6n, nb)
+        Mass-weighted eigenvectors, in band order.
+    omega_ref : float
+        Longitudinal cut-off used by the ``normalized`` plots: the highest frequency of
+        an ``L`` mode on the path (rad/s); for the paper's Gamma-X path this is
+        ``omega_L^c`` of eq. ``eqcutoffL``.
+    """
+
+    path: object
+    kpts: np.ndarray
+    distance: np.ndarray
+    ticks: np.ndarray
+    tick_labels: list
+    omega: np.ndarray
+    translational: np.ndarray
+    longitudinal: np.ndarray
+    axial: np.ndarray
+    labels: np.ndarray
+    eigenvectors: np.ndarray = field(repr=False)
+    omega_ref: float = float("nan")
+
+    @property
+    def n_bands(self) -> int:
+        return self.omega.shape[1]
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """Cyclic frequencies ``omega / 2 pi`` in Hz, (N, nb)."""
+        return self.omega / (2 * np.pi)
+
+    def to_ase(self, unit: str = "kHz"):
+        """An :class:`ase.spectrum.band_structure.BandStructure` holding the
+        frequencies (sorted per point) in ``unit`` ("Hz", "kHz" or "rad/s") as its
+        "energies", so ``bs.plot()`` and ``ase band-structure`` work."""
+        from ase.spectrum.band_structure import BandStructure as AseBS
+
+        factor = {"Hz": 1 / (2 * np.pi), "kHz": 1e-3 / (2 * np.pi), "rad/s": 1.0}.get(unit)
+        if factor is None:
+            raise GranphonError(f"unknown unit {unit!r}: use 'Hz', 'kHz' or 'rad/s'")
+        return AseBS(self.path, np.sort(self.omega, axis=1)[None] * factor, reference=0.0)
+
+    def to_dict(self) -> dict:
+        """Plain data (lists) for JSON: SI units (rad/m, rad/s)."""
+        return {
+            "units": {"kpts": "rad/m", "distance": "rad/m", "omega": "rad/s"},
+            "path": self.path.path,
+            "kpts": self.kpts.tolist(),
+            "distance": self.distance.tolist(),
+            "ticks": self.ticks.tolist(),
+            "tick_labels": list(self.tick_labels),
+            "omega": self.omega.tolist(),
+            "labels": self.labels.tolist(),
+            "translational": self.translational.tolist(),
+            "omega_ref": self.omega_ref,
+        }
+
+
+def _segment_breaks(path) -> list[int]:
+    """Indices of k-points that start a new segment after a jump (',')."""
+    kpts = path.kpts
+    special = path.special_points
+    segments = path.path.split(",")
+    if len(segments) == 1:
+        return []
+    # ASE puts the last point of a segment and the first of the next one consecutively;
+    # a jump is a pair of consecutive special points that are not joined by the path
+    breaks = []
+    ends = {special[s[-1]].tobytes() for s in _names(segments)[:-1]}
+    starts = {special[s[0]].tobytes() for s in _names(segments)[1:]}
+    for i in range(1, len(kpts)):
+        if kpts[i - 1].tobytes() in ends and kpts[i].tobytes() in starts:
+            breaks.append(i)
+    return breaks
+
+
+def _names(segments):
+    from ase.dft.kpoints import parse_path_string
+
+    return [parse_path_string(s)[0] for s in segments]
+
+
+def band_structure(crystal, path="auto", npoints: int = 200) -> BandStructure:
+    """Band structure of a crystal along a k-path.
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    path : str, BandPath or explicit points
+        See :func:`band_path`.
+    npoints : int
+        Number of k-points.
+
+    Returns
+    -------
+    BandStructure
+    """
+    bp = band_path(crystal, path, npoints)
+    frac = bp.kpts
+    kpts = frac @ crystal.reciprocal_cell
+    distance, ticks, tick_labels = bp.get_linear_kpoint_axis()
+    breaks = _segment_breaks(bp)
+    # a direction for the mode character at k = 0: the local path direction
+    step = np.zeros_like(kpts)
+    if len(kpts) > 1:
+        step[:-1] = kpts[1:] - kpts[:-1]
+        step[-1] = kpts[-1] - kpts[-2]
+        for b in breaks:
+            step[b - 1] = kpts[b - 1] - kpts[b - 2] if b >= 2 else step[b - 1]
+        zero = np.linalg.norm(step, axis=1) == 0
+        step[zero] = np.roll(step, 1, axis=0)[zero]
+    modes = crystal.modes(kpts, direction=step)
+    order = connect_bands(modes.eigenvectors, breaks)
+    take = np.take_along_axis
+    omega = take(modes.omega, order, 1)
+    labels = take(modes.labels, order, 1)
+    is_l = labels == "L"
+    omega_ref = float(omega[is_l].max()) if np.any(is_l) else float(omega.max())
+    return BandStructure(
+        path=bp,
+        kpts=kpts,
+        distance=np.asarray(distance),
+        ticks=np.asarray(ticks),
+        tick_labels=list(tick_labels),
+        omega=omega,
+        translational=take(modes.translational, order, 1),
+        longitudinal=take(modes.longitudinal, order, 1),
+        axial=take(modes.axial, order, 1),
+        labels=labels,
+        eigenvectors=take(modes.eigenvectors, order[:, None, :], 2),
+        omega_ref=omega_ref,
+    )

@@ -1,0 +1,5 @@
+import sys
+
+from granphon.cli import main
+
+sys.exit(main())

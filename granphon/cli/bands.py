@@ -1,0 +1,103 @@
+"""``granphon bands``: band structure of a packing, with continuum overlays."""
+
+from __future__ import annotations
+
+import json
+
+__all__ = ["Command"]
+
+
+class Command:
+    name = "bands"
+    help = "band structure along a k-path, written to PNG/PDF/SVG (and CSV/JSON data)"
+    description = (
+        "Compute the 6-DOF band structure of a bead packing and plot it, coloured by mode "
+        "character, with the continuum models overlaid. Default: the paper's FCC crystal of "
+        "2 mm glass beads (E = 69 GPa, nu = 0.3, F = 2 mN) along Gamma-X, normalised by the "
+        "longitudinal cut-off, with the Cosserat and enhanced micropolar models."
+    )
+
+    @staticmethod
+    def add_arguments(parser) -> None:
+        from granphon.cli.common import add_crystal_arguments
+
+        add_crystal_arguments(parser)
+        p = parser.add_argument_group("path and output")
+        p.add_argument("--path", default=None,
+                       help="k-path: special-point string ('GX', 'GXWKGLUWLK', ',' for a jump) "
+                       "or 'auto' (the lattice's standard path); default: Gamma-X for fcc/sc, "
+                       "Gamma-H for bcc, Gamma-A for hcp")
+        p.add_argument("--points", type=int, default=300, help="number of k-points")
+        p.add_argument("--unit", default="normalized",
+                       choices=["normalized", "kHz", "Hz", "rad/s"],
+                       help="frequency axis: normalised by the longitudinal cut-off omega_L^c "
+                       "(as in the paper's figures), or cyclic frequency in kHz/Hz, or rad/s")
+        p.add_argument("--models", default=None,
+                       help="comma-separated continuum models to overlay: classical, cosserat, "
+                       "enhanced, second-gradient, or 'none'; default cosserat,enhanced")
+        p.add_argument("--color-by", default="character", choices=["character", "label", "none"],
+                       help="colour the bands by rotational fraction, by the paper's labels "
+                       "(L, TR, RT, R), or not at all")
+        p.add_argument("--out", default="bands.png",
+                       help="figure file (.png, .pdf or .svg)")
+        p.add_argument("--data", default=None,
+                       help="also write the bands as .csv (distance, k, frequency columns, SI) "
+                       "or .json")
+        p.add_argument("--force", action="store_true", dest="overwrite",
+                       help="overwrite existing output files")
+
+    @staticmethod
+    def run(args) -> int:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from granphon.bands import DEFAULT_PATHS
+        from granphon.cli.common import check_output, crystal_from_args, save_figure
+        from granphon.plotting import plot_bands
+
+        check_output(args.out, args.overwrite, ("png", "pdf", "svg"))
+        if args.data:
+            check_output(args.data, args.overwrite, ("csv", "json"))
+        crystal = crystal_from_args(args)
+        path = args.path or DEFAULT_PATHS.get(args.lattice.lower(), "auto")
+        bs = crystal.band_structure(path, args.points)
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        color_by = None if args.color_by == "none" else args.color_by
+        plot_bands(bs, ax, unit=args.unit, color_by=color_by)
+        names = "cosserat,enhanced" if args.models is None else args.models
+        names = [] if names.strip().lower() in ("", "none") else names.split(",")
+        if names:
+            from granphon.continuum import model
+            from granphon.plotting.continuum import overlay_models
+
+            models = [model(n.strip(), crystal) for n in names]
+            overlay_models(ax, bs, models, unit=args.unit, omega_ref=bs.omega_ref)
+        c = crystal.contact
+        ax.set_title(
+            f"{args.lattice}: $k_n$ = {c.k_n:.4g} N/m, $k_s$ = {c.k_s:.4g} N/m, "
+            f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad",
+            fontsize="small",
+        )
+        save_figure(fig, args.out)
+        print(f"wrote {args.out}")
+        if args.data:
+            write_data(bs, args.data)
+            print(f"wrote {args.data}")
+        return 0
+
+
+def write_data(bs, path: str) -> None:
+    """Write a band structure as CSV (SI: rad/m, rad/s, plus Hz) or JSON."""
+    import numpy as np
+
+    if path.lower().endswith(".json"):
+        with open(path, "w") as fh:
+            json.dump(bs.to_dict(), fh)
+        return
+    nb = bs.n_bands
+    header = ["distance_rad_per_m", "kx_rad_per_m", "ky_rad_per_m", "kz_rad_per_m"]
+    header += [f"omega{b}_rad_per_s" for b in range(nb)] + [f"f{b}_Hz" for b in range(nb)]
+    table = np.column_stack([bs.distance, bs.kpts, bs.omega, bs.frequency])
+    np.savetxt(path, table, delimiter=",", header=",".join(header), comments="")

@@ -1,0 +1,107 @@
+"""Options shared by the subcommands: the packing and its contact law."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+__all__ = ["add_crystal_arguments", "crystal_from_args", "check_output", "save_figure"]
+
+
+def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str = "fcc") -> None:
+    """Add the lattice, bead and contact-law options (SI units) to ``parser``."""
+    parser.add_argument(
+        "lattice", nargs="?", default=default_lattice,
+        help="packing: fcc, hcp, bcc, sc, or a structure file readable by ase.io.read "
+        "(positions in m; per-bead arrays 'diameter'/'density' if present)",
+    )
+    g = parser.add_argument_group("beads")
+    g.add_argument("--diameter", type=float, default=2e-3, help="bead diameter a (m)")
+    g.add_argument("--density", type=float, default=2000.0, help="bead density rho_b (kg/m^3)")
+    g.add_argument("--orientation", default="layers", choices=["layers", "cubic"],
+                   help="FCC orientation: 'layers' (paper: x normal to the square layers) or "
+                   "'cubic' (cube edges along x, y, z)")
+    c = parser.add_argument_group(
+        "contact law",
+        "Hertz-Mindlin linearised from the material (default: the paper's glass beads), or "
+        "explicit k_n/k_s. Rolling/twisting stiffness g_b/g_t in N m/rad, or relative to "
+        "k_n a^2 and k_s a^2 (paper: --g-b-rel 0.1 --g-t-rel 0.1 is G_B = K_N a^2/10, "
+        "G_T = K_S a^2/10).",
+    )
+    c.add_argument("--young", type=float, default=69e9, help="Young's modulus E (Pa)")
+    c.add_argument("--poisson", type=float, default=0.3, help="Poisson's ratio nu, in (-1, 0.5)")
+    c.add_argument("--normal-force", dest="static_force", type=float, default=2e-3,
+                   help="static normal contact force F_N^0 (N)")
+    c.add_argument("--k-n", type=float, default=None,
+                   help="normal stiffness k_n (N/m); overrides the material")
+    c.add_argument("--k-s", type=float, default=None,
+                   help="sliding stiffness k_s (N/m); default 2(1-nu)/(2-nu) k_n")
+    c.add_argument("--g-b", type=float, default=None, help="rolling stiffness g_b (N m/rad)")
+    c.add_argument("--g-t", type=float, default=None, help="twisting stiffness g_t (N m/rad)")
+    c.add_argument("--g-b-rel", type=float, default=None,
+                   help="rolling stiffness in units of k_n a^2 (dimensionless)")
+    c.add_argument("--g-t-rel", type=float, default=None,
+                   help="twisting stiffness in units of k_s a^2 (dimensionless)")
+
+
+def crystal_from_args(args):
+    """Build the :class:`~granphon.GranularCrystal` the options describe."""
+    from granphon import GranularCrystal, HertzMindlin, LinearContact
+    from granphon.build import lattice, make_packing
+    from granphon.errors import GranphonError
+
+    name = args.lattice
+    if os.path.exists(name):
+        import ase.io
+
+        atoms = ase.io.read(name)
+        atoms = make_packing(
+            atoms,
+            diameter=None if "diameter" in atoms.arrays else args.diameter,
+            density=None if "density" in atoms.arrays else args.density,
+        )
+    else:
+        kwargs = {"orientation": args.orientation} if name.lower() == "fcc" else {}
+        atoms = lattice(name, args.diameter, args.density, **kwargs)
+    a = args.diameter
+    hertz = HertzMindlin(args.young, args.poisson, args.static_force)
+    if args.k_n is None:
+        if args.k_s is not None:
+            raise GranphonError("--k-s needs --k-n as well (or neither, to use the material)")
+        base = hertz.linearize(a)
+    else:
+        k_s = hertz.shear_ratio * args.k_n if args.k_s is None else args.k_s
+        base = LinearContact(args.k_n, k_s)
+    if args.g_b is not None and args.g_b_rel is not None:
+        raise GranphonError("give either --g-b (N m/rad) or --g-b-rel (units of k_n a^2), not both")
+    if args.g_t is not None and args.g_t_rel is not None:
+        raise GranphonError("give either --g-t (N m/rad) or --g-t-rel (units of k_s a^2), not both")
+    g_b = args.g_b if args.g_b is not None else (args.g_b_rel or 0.0) * base.k_n * a**2
+    g_t = args.g_t if args.g_t is not None else (args.g_t_rel or 0.0) * base.k_s * a**2
+    return GranularCrystal(atoms, LinearContact(base.k_n, base.k_s, g_b, g_t))
+
+
+def check_output(path: str, force: bool = False, suffixes=None) -> str:
+    """Validate an output path: its directory exists, it is not overwritten silently."""
+    from granphon.errors import GranphonError
+
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise GranphonError(f"output directory {folder!r} does not exist: create it first")
+    if os.path.exists(path) and not force:
+        raise GranphonError(f"{path!r} exists: pass --force to overwrite it")
+    if suffixes is not None:
+        ext = os.path.splitext(path)[1].lower().lstrip(".")
+        if ext not in suffixes:
+            raise GranphonError(
+                f"cannot write {path!r}: the file extension must be one of {', '.join(suffixes)}"
+            )
+    return path
+
+
+def save_figure(fig, path: str) -> None:
+    """Save a figure (PNG at 200 dpi, or PDF/SVG) and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=200, bbox_inches="tight")
+    plt.close(fig)

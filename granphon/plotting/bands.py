@@ -1,0 +1,149 @@
+"""Band-structure plots coloured by mode character."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import GranphonError
+
+__all__ = ["frequency_axis", "plot_bands", "tick_text", "LABEL_COLORS", "UNITS"]
+
+UNITS = ("kHz", "Hz", "rad/s", "normalized")
+
+#: Colours of the paper's mode labels (colour-blind safe).
+LABEL_COLORS = {
+    "L": "#0072B2",
+    "TR": "#009E73",
+    "RT": "#D55E00",
+    "R": "#CC79A7",
+    "T": "#009E73",
+    "W": "#D55E00",
+}
+
+
+def frequency_axis(omega, unit: str = "kHz", omega_ref: float | None = None):
+    """Convert angular frequencies (rad/s) to a plotted quantity.
+
+    Parameters
+    ----------
+    omega : array
+        Angular frequencies, rad/s.
+    unit : {"kHz", "Hz", "rad/s", "normalized"}
+        ``"normalized"`` divides by ``omega_ref`` (the longitudinal cut-off
+        ``omega_L^c``, paper eq. ``eqcutoffL``); cyclic units divide by ``2 pi``.
+    omega_ref : float, optional
+        Reference angular frequency (rad/s), required for ``"normalized"``.
+
+    Returns
+    -------
+    values : ndarray
+    ylabel : str
+    """
+    omega = np.asarray(omega, float)
+    if unit == "kHz":
+        return omega / (2e3 * np.pi), "frequency $f$ (kHz)"
+    if unit == "Hz":
+        return omega / (2 * np.pi), "frequency $f$ (Hz)"
+    if unit == "rad/s":
+        return omega, r"angular frequency $\omega$ (rad/s)"
+    if unit == "normalized":
+        if omega_ref is None or not np.isfinite(omega_ref) or omega_ref <= 0:
+            raise GranphonError("normalized frequencies need a positive omega_ref (rad/s)")
+        return omega / omega_ref, r"$\omega / \omega_L^c$"
+    raise GranphonError(f"unknown frequency unit {unit!r}: use one of {', '.join(UNITS)}")
+
+
+def tick_text(label: str) -> str:
+    """Special-point label for an axis (``G`` -> Gamma)."""
+    return "|".join(r"$\Gamma$" if p in ("G", "Gamma") else p for p in label.split("|"))
+
+
+def _merged_ticks(ticks, labels):
+    pos, text = [], []
+    for x, lab in zip(ticks, labels):
+        if pos and abs(x - pos[-1]) < 1e-12 * max(1.0, abs(x)):
+            if lab != text[-1].split("|")[-1]:
+                text[-1] = text[-1] + "|" + lab
+            continue
+        pos.append(x)
+        text.append(lab)
+    return pos, [tick_text(t) for t in text]
+
+
+def plot_bands(
+    bs,
+    ax=None,
+    unit: str = "kHz",
+    omega_ref: float | None = None,
+    color_by: str | None = "character",
+    linewidth: float = 1.6,
+    colorbar: bool = True,
+    legend: bool = True,
+):
+    """Draw a :class:`~granphon.bands.BandStructure`.
+
+    Parameters
+    ----------
+    bs : BandStructure
+    ax : matplotlib Axes, optional
+    unit : {"kHz", "Hz", "rad/s", "normalized"}
+        Frequency axis (see :func:`frequency_axis`); ``normalized`` uses
+        ``omega_ref`` or, by default, ``bs.omega_ref`` (the longitudinal cut-off).
+    color_by : {"character", "label", None}
+        ``character`` colours each point by its rotational fraction of the kinetic
+        energy (0 = pure translation, 1 = pure rotation); ``label`` by the paper's
+        labels L, TR, RT, R; ``None`` draws black lines.
+
+    Returns
+    -------
+    ax : matplotlib Axes
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 4.5))
+    ref = bs.omega_ref if omega_ref is None else omega_ref
+    y, ylabel = frequency_axis(bs.omega, unit, ref)
+    x = bs.distance
+    # segment i joins point i and i+1, unless there is a jump (equal distance)
+    joined = np.diff(x) > 0
+    if color_by not in ("character", "label", None):
+        raise GranphonError(f"unknown color_by {color_by!r}: use 'character', 'label' or None")
+    cmap = plt.get_cmap("coolwarm")
+    for b in range(y.shape[1]):
+        seg = np.stack([np.stack([x[:-1], y[:-1, b]], 1), np.stack([x[1:], y[1:, b]], 1)], 1)
+        seg = seg[joined]
+        if color_by == "character":
+            rot = 1.0 - bs.translational[:, b]
+            c = 0.5 * (rot[:-1] + rot[1:])[joined]
+            lc = LineCollection(seg, cmap=cmap, norm=plt.Normalize(0, 1), linewidth=linewidth)
+            lc.set_array(c)
+        elif color_by == "label":
+            lab = bs.labels[:-1, b][joined]
+            lc = LineCollection(seg, colors=[LABEL_COLORS.get(s, "k") for s in lab],
+                                linewidth=linewidth)
+        else:
+            lc = LineCollection(seg, colors="k", linewidth=linewidth)
+        ax.add_collection(lc)
+    ax.set_xlim(x[0], x[-1])
+    top = np.nanmax(y) if np.isfinite(np.nanmax(y)) else 1.0
+    ax.set_ylim(0, 1.05 * top)
+    pos, text = _merged_ticks(bs.ticks, bs.tick_labels)
+    ax.set_xticks(pos, text)
+    for p in pos[1:-1]:
+        ax.axvline(p, color="0.7", lw=0.8, zorder=0)
+    ax.set_xlabel(r"wave vector $\mathbf{k}$ along the path")
+    ax.set_ylabel(ylabel)
+    if color_by == "character" and colorbar:
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, 1))
+        cb = ax.figure.colorbar(sm, ax=ax, pad=0.02)
+        cb.set_label("rotational fraction of kinetic energy")
+    if color_by == "label" and legend:
+        present = [s for s in ("L", "TR", "RT", "R", "T", "W") if np.any(bs.labels == s)]
+        ax.legend(
+            [Line2D([], [], color=LABEL_COLORS[s], lw=2) for s in present], present,
+            loc="best", fontsize="small", title="mode",
+        )
+    return ax
