@@ -63,9 +63,8 @@ def band_path(crystal, path="auto", npoints: int = 200):
     cell = _scaled_cell(crystal)
     try:
         lat = cell.get_bravais_lattice()
-        known = lat.get_special_points()
     except Exception:  # noqa: BLE001 - ASE raises several types here
-        lat, known = None, {}
+        lat = None
     if isinstance(path, str):
         spec = path.strip()
         if spec.lower() == "auto":

@@ -60,7 +60,7 @@ def tick_text(label: str) -> str:
 
 def _merged_ticks(ticks, labels):
     pos, text = [], []
-    for x, lab in zip(ticks, labels):
+    for x, lab in zip(ticks, labels, strict=True):
         if pos and abs(x - pos[-1]) < 1e-12 * max(1.0, abs(x)):
             if lab != text[-1].split("|")[-1]:
                 text[-1] = text[-1] + "|" + lab
