@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import A, RHO, random_rotation
+from conftest import RHO, A, random_rotation
 
 import granphon as gp
 from granphon.crystal import contact_blocks, cross_matrix
