@@ -137,12 +137,18 @@ def mode_labels(translational, longitudinal, axial) -> np.ndarray:
     return labels.astype("<U2")
 
 
+def _negligible(part, whole) -> bool:
+    scale = np.abs(whole).max() if np.size(whole) else 0.0
+    return not np.size(part) or np.abs(part).max() <= 1e-12 * scale
+
+
 class DynamicalMatrix:
     """Batched ``D(k)`` of a :class:`~granphon.GranularCrystal`.
 
-    The real-space blocks are mass-scaled once; ``D(k)`` for N wave vectors is one
-    (N, E) x (E, P*36) product of phases with contact blocks (E directed contacts,
-    P bead pairs in contact), computed in chunks that bound memory.
+    The real-space blocks are mass-scaled once; ``D(k)`` for N wave vectors is two
+    real products, ``cos(k.D) @ Re`` and ``sin(k.D) @ Im``, of (N, U) phases with
+    (U, P*36) block matrices (U contacts, P bead pairs that carry a block), computed
+    in chunks that bound memory.
     """
 
     def __init__(self, crystal):
@@ -152,24 +158,70 @@ class DynamicalMatrix:
         self.n_beads = n
         self.onsite = crystal.onsite * s[:, :, None] * s[:, None, :]
         blocks = crystal.offsite * s[c.i][:, :, None] * s[c.j][:, None, :]
-        pair = c.i * n + c.j
-        self.pairs, pair_index = np.unique(pair, return_inverse=True)
-        self.vectors = c.vector
-        P, E = len(self.pairs), len(c.i)
-        cols = pair_index[:, None] * 36 + np.arange(36)[None, :]
-        if E * P * 36 <= 2_000_000:
-            expanded = np.zeros((E, P * 36))
-            np.put_along_axis(expanded, cols, blocks.reshape(E, 36), axis=1)
-            self._expanded = expanded
-        else:
-            import scipy.sparse as sp
+        # each contact once ("forward" half of the directed list): the block at (i, j) is
+        # exp(i k.D) H and at (j, i) its Hermitian conjugate, so with exp(i k.D) = cos + i sin
+        #   Re D += cos (H at (i, j), H^T at (j, i)),  Im D += sin (H at (i, j), -H^T at (j, i))
+        fwd = np.flatnonzero(np.arange(len(c.i)) < c.reverse)
+        i, j, H = c.i[fwd], c.j[fwd], blocks[fwd]
+        U, size = len(fwd), 6 * n
+        a, b = np.divmod(np.arange(36), 6)
 
-            rows = np.repeat(np.arange(E), 36)
-            self._expanded = sp.csr_array(
-                (blocks.reshape(-1), (rows, cols.ravel())), shape=(E, P * 36)
-            )
+        def dest(row_bead, col_bead):  # flat positions in the (6n, 6n) matrix, (len, 36)
+            return (6 * row_bead[:, None] + a) * size + 6 * col_bead[:, None] + b
+
+        self._onsite = np.zeros(size * size)
+        self._onsite[dest(np.arange(n), np.arange(n)).ravel()] = self.onsite.reshape(-1)
+        rows = np.repeat(np.arange(U), 36)
+        r = np.concatenate([rows, rows])
+        cols = np.concatenate([dest(i, j).ravel(), dest(j, i).ravel()])
+        Ht = H.transpose(0, 2, 1).reshape(-1)
+        self._dense = U * size * size <= 4_000_000
+        mats = []
+        for sign in (1.0, -1.0):
+            data = np.concatenate([H.reshape(-1), sign * Ht])
+            if self._dense:
+                m = np.zeros((U, size * size))
+                np.add.at(m, (r, cols), data)
+            else:
+                import scipy.sparse as sp
+
+                m = sp.csr_array((data, (r, cols)), shape=(U, size * size))
+            mats.append(m)
+        self._real, self._imag = mats
+        self._vectors = c.vector[fwd]
+        # Where every bead is a centre of inversion of its contact star, the u-u and
+        # w-w blocks of D are real and the u-w blocks imaginary: rotations move a
+        # quarter period out of phase with displacements.  Then S^H D S with
+        # S = diag(1 for u, i for w) is real symmetric, and the real eigensolver
+        # (several times faster than the complex one) gives the same omega.
+        dof_rot = np.tile(np.r_[np.zeros(3, bool), np.ones(3, bool)], n)
+        row_rot, col_rot = np.meshgrid(dof_rot, dof_rot, indexing="ij")
+        cross = (row_rot != col_rot).ravel()
+        sign = np.where((~row_rot & col_rot).ravel(), -1.0, 1.0)
+        self.real_form = (
+            self._dense
+            and _negligible(self._real[:, cross], self._real)
+            and _negligible(self._imag[:, ~cross], self._imag)
+            and _negligible(self._onsite[cross], self._onsite)
+        )
+        if self.real_form:
+            self._real_sin = np.where(cross, sign, 0.0) * self._imag
+            self._rot = dof_rot
         self.scale = float(np.max(np.abs(np.diagonal(self.onsite, axis1=1, axis2=2))))
-        self._pi, self._pj = np.divmod(self.pairs, n)
+
+    def _products(self, k: np.ndarray, sin_matrix) -> tuple[np.ndarray, np.ndarray]:
+        """cos(k.D) @ Re + onsite and sin(k.D) @ sin_matrix, each (N, (6n)^2)."""
+        d = self._vectors
+        # k . D written out: BLAS is slow for these skinny products
+        theta = k[:, 0:1] * d[:, 0] + k[:, 1:2] * d[:, 1] + k[:, 2:3] * d[:, 2]
+        if self._dense:
+            re = np.einsum("nu,ux->nx", np.cos(theta), self._real)
+            im = np.einsum("nu,ux->nx", np.sin(theta), sin_matrix)
+        else:
+            re = np.asarray((self._real.T @ np.cos(theta).T).T)
+            im = np.asarray((sin_matrix.T @ np.sin(theta).T).T)
+        re += self._onsite
+        return re, im
 
     @property
     def size(self) -> int:
@@ -180,19 +232,18 @@ class DynamicalMatrix:
         return max(1, _MATRIX_BYTES // (16 * self.size**2 * 3))
 
     def _build(self, k: np.ndarray) -> np.ndarray:
-        """D for k of shape (N, 3) -> (N, 6n, 6n)."""
-        N, n = len(k), self.n_beads
-        phase = np.exp(1j * (k @ self.vectors.T))
-        prod = phase @ self._expanded
-        blocks = np.asarray(prod).reshape(N, len(self.pairs), 6, 6)
-        if n == 1:
-            out = blocks.sum(axis=1) + self.onsite[0]
-            return out
-        full = np.zeros((N, n, n, 6, 6), complex)
-        full[:, self._pi, self._pj] = blocks
-        idx = np.arange(n)
-        full[:, idx, idx] += self.onsite
-        return full.transpose(0, 1, 3, 2, 4).reshape(N, 6 * n, 6 * n)
+        """D for k of shape (N, 3) -> (N, 6n, 6n) complex."""
+        re, im = self._products(k, self._imag)
+        out = np.empty(re.shape, complex)
+        out.real = re
+        out.imag = im
+        return out.reshape(len(k), self.size, self.size)
+
+    def _build_real(self, k: np.ndarray) -> np.ndarray:
+        """The real symmetric ``S^H D S`` (see ``real_form``) for k (N, 3)."""
+        re, im = self._products(k, self._real_sin)
+        re += im
+        return re.reshape(len(k), self.size, self.size)
 
     def matrix(self, k) -> np.ndarray:
         """``D(k)`` in (rad/s)^2: ``k`` (..., 3) Cartesian rad/m -> (..., 6n, 6n) complex
@@ -234,7 +285,8 @@ class DynamicalMatrix:
             starts = tqdm(starts, desc="omega(k)", unit="chunk")
         for start in starts:
             kk = flat[start : start + step]
-            w2 = np.linalg.eigvalsh(self._build(kk))
+            D = self._build_real(kk) if self.real_form else self._build(kk)
+            w2 = np.linalg.eigvalsh(D)
             out[start : start + step] = np.sqrt(self._check_stable(w2, kk))
         return out.reshape(k.shape[:-1] + (self.size,))
 
@@ -261,7 +313,12 @@ class DynamicalMatrix:
             d = as_kpoints(direction, "direction")
             dirs = np.broadcast_to(d, k.shape).reshape(-1, 3)
             dirs = np.where(np.linalg.norm(flat, axis=1, keepdims=True) > 0, flat, dirs)
-        w2, vec = np.linalg.eigh(self.matrix(flat))
+        if self.real_form:
+            w2, real_vec = np.linalg.eigh(self._build_real(flat))
+            vec = real_vec.astype(complex)
+            vec[:, self._rot] *= 1j
+        else:
+            w2, vec = np.linalg.eigh(self.matrix(flat))
         w = np.sqrt(self._check_stable(w2, flat))
         trans, long_, axial = mode_character(vec, dirs)
         labels = mode_labels(trans, long_, axial)

@@ -254,3 +254,19 @@ def test_unstable_packing_raises_instead_of_nan():
     crystal = gp.GranularCrystal(gp.fcc(A, RHO), _Tensile())
     with pytest.raises(gp.GranphonError, match="unstable"):
         crystal.omega(np.array([[1.0, 2.0, 3.0]]) * 100)
+
+
+@pytest.mark.parametrize("builder", [gp.fcc, gp.bcc, gp.sc])
+def test_real_form_gives_the_complex_eigenvalues(builder, paper_contact, rng):
+    # centrosymmetric Bravais packings are solved through the real symmetric S^H D S
+    law = paper_contact.with_rotational(0.05, 0.02)
+    crystal = gp.GranularCrystal(builder(A, RHO), law)
+    assert crystal.dynamics.real_form
+    k = _random_k(rng, 30)
+    w2 = np.linalg.eigvalsh(crystal.dynamical_matrix(k))
+    w = crystal.omega(k)
+    assert np.allclose(w**2, np.clip(w2, 0, None), rtol=1e-10, atol=1e-12 * w2.max())
+    modes = crystal.modes(k)
+    D = crystal.dynamical_matrix(k)
+    resid = D @ modes.eigenvectors - modes.eigenvectors * modes.omega[:, None, :] ** 2
+    assert np.abs(resid).max() < 1e-9 * w2.max()
