@@ -80,7 +80,8 @@ class BranchLimit:
         ``w_2`` in ``omega = omega_0 + w_2 q^2``, rad/s m^2 (optical; for acoustic the
         dispersion coefficient ``c_2`` of ``omega / q``, m^3/s).
     beta : float
-        ``w_2 / (omega_0 a^2)`` (optical), dimensionless; NaN for acoustic.
+        ``w_2 / (omega_0 a^2)`` (optical), dimensionless; for acoustic branches the
+        dispersion ``gamma = c_2 / (c a^2)`` of ``omega ~ c q (1 + gamma (q a)^2)``.
     unstable : bool
         True if the model had omega^2 < 0 for this branch anywhere on the sampled k.
     """
@@ -125,9 +126,11 @@ class LongWavelength:
         return [m for m in self.branches if m != "discrete"]
 
     def table(self, fmt: str = "text") -> str:
-        """The comparison table: acoustic speeds (m/s), optical ``omega_0`` (rad/s) and
-        ``320 beta`` (the paper's unit; FCC along x: -11 for RT, -10 for R).  ``fmt`` is
-        ``"text"`` or ``"markdown"``."""
+        """The comparison table: acoustic speeds ``c`` (m/s) and dispersion ``gamma``
+        (``omega ~ c q (1 + gamma (q a)^2)``), optical ``omega_0`` (rad/s) and
+        ``320 beta`` (``omega ~ omega_0 (1 + beta (q a)^2)``, the paper's unit; FCC along x:
+        -11 for RT, -10 for R).  ``fmt`` is ``"text"`` or ``"markdown"``; an asterisk
+        marks a model unstable on the sampled k."""
         names = ["discrete"] + self.models
         head = ["branch", "quantity"] + names
         rows = []
@@ -136,13 +139,18 @@ class LongWavelength:
                 lst = self.branches[name]
                 if b >= len(lst):
                     return "-"
-                v = getattr(lst[b], attr)
+                v = getattr(lst[b], attr) * scale
                 flag = "*" if lst[b].unstable else ""
-                return f"{v * scale:.6g}{flag}" if np.isfinite(v) else "-"
+                if not np.isfinite(v):
+                    return "-"
+                if attr == "beta" and abs(v) < 1e-7:  # fit round-off of an exact zero
+                    v = 0.0
+                return f"{v:.6g}{flag}"
 
             tag = f"{b} {d.label}"
             if d.kind == "acoustic":
                 rows.append([tag, "c (m/s)"] + [cell(n, "speed") for n in names])
+                rows.append([tag, "gamma"] + [cell(n, "beta") for n in names])
             else:
                 rows.append([tag, "omega0 (rad/s)"] + [cell(n, "omega0") for n in names])
                 rows.append([tag, "320 beta"] + [cell(n, "beta", 320.0) for n in names])
@@ -179,7 +187,7 @@ def _limits(q, omega, vec6, labels, rotational: bool, a: float, unstable=None):
         if b < 3:
             c, c2 = _fit(q, omega[:, b] / q)
             out.append(BranchLimit("acoustic", str(labels[b]), float(c), 0.0, float(c2),
-                                   float("nan"), bad))
+                                   float(c2 / (c * a * a)) if c != 0 else float("nan"), bad))
         else:
             w0, w2 = _fit(q, omega[:, b])
             beta = w2 / (w0 * a * a) if w0 != 0 else float("nan")
