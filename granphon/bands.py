@@ -41,7 +41,8 @@ def band_path(crystal, path="auto", npoints: int = 200):
     ----------
     crystal : GranularCrystal
     path : str, BandPath or sequence of (label, fractional point) / None
-        See the module docstring.
+        See the module docstring; ``"seekpath"`` takes seekpath's suggested path in
+        the user's orientation (:func:`seekpath_points`).
     npoints : int
         Total number of k-points along the path (>= 2).
 
@@ -60,6 +61,8 @@ def band_path(crystal, path="auto", npoints: int = 200):
         raise GranphonError(f"npoints must be at least 2, got {npoints}")
     if isinstance(path, BandPath):
         return BandPath(crystal.atoms.cell, path.kpts, path.special_points, path.path)
+    if isinstance(path, str) and path.strip().lower() == "seekpath":
+        path = seekpath_points(crystal)
     cell = _scaled_cell(crystal)
     try:
         lat = cell.get_bravais_lattice()
@@ -120,6 +123,32 @@ def band_path(crystal, path="auto", npoints: int = 200):
         spec = ",".join("".join(s) if all(len(x) == 1 for x in s) else "".join(s) for s in names)
         bp = cell.bandpath(spec, npoints=npoints, special_points=special)
     return BandPath(crystal.atoms.cell, bp.kpts, bp.special_points, bp.path)
+
+
+def seekpath_points(crystal) -> list:
+    """seekpath's suggested path (HPKOT convention) as explicit points in the crystal's
+    own reciprocal basis, from ``seekpath.get_path_orig_cell`` (which, unlike
+    ``seekpath.get_path``, keeps the user's orientation); ``None`` marks a jump."""
+    import seekpath
+
+    from .build import _species
+
+    structure = (crystal.cell / length_scale(crystal.atoms),
+                 crystal.atoms.get_scaled_positions(), _species(crystal.atoms))
+    try:
+        res = seekpath.get_path_orig_cell(structure, with_time_reversal=True)
+    except Exception as exc:  # noqa: BLE001 - seekpath raises several types
+        raise GranphonError(f"seekpath could not find a path for this cell: {exc}") from None
+    coords = res["point_coords"]
+    label = {"GAMMA": "G"}
+    points = []
+    for start, end in res["path"]:
+        if points and points[-1][0] != label.get(start, start):
+            points.append(None)
+        if not points or points[-1] is None:
+            points.append((label.get(start, start), coords[start]))
+        points.append((label.get(end, end), coords[end]))
+    return points
 
 
 def connect_bands(eigenvectors: np.ndarray, breaks=()) -> np.ndarray:

@@ -100,3 +100,16 @@ def test_bad_explicit_path_raises(fcc_crystal, path):
 def test_too_few_points_raise(fcc_crystal):
     with pytest.raises(gp.GranphonError, match="npoints"):
         fcc_crystal.band_structure("GX", 1)
+
+
+def test_seekpath_path_keeps_the_users_orientation(fcc_crystal):
+    # seekpath.get_path would re-orient the cell (its X lands on an L point of the paper's
+    # orientation); the orig-cell path must put X on a true X point of the user's cell
+    bs = fcc_crystal.band_structure("seekpath", 120)
+    assert bs.tick_labels[:2] == ["G", "X"]
+    X_seek = bs.kpts[np.argmin(np.abs(bs.distance - bs.ticks[1]))]
+    X_ase = fcc_crystal.band_structure("GX", 2).kpts[-1]
+    assert np.linalg.norm(X_seek) == pytest.approx(np.linalg.norm(X_ase), rel=1e-9)
+    assert np.allclose(fcc_crystal.omega(X_seek), fcc_crystal.omega(X_ase), rtol=1e-9)
+    L_ase = fcc_crystal.band_structure("GL", 2).kpts[-1]
+    assert not np.allclose(fcc_crystal.omega(X_seek), fcc_crystal.omega(L_ase), rtol=1e-3)
