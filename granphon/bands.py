@@ -130,9 +130,11 @@ def seekpath_points(crystal) -> list:
     own reciprocal basis, from ``seekpath.get_path_orig_cell`` (which, unlike
     ``seekpath.get_path``, keeps the user's orientation); ``None`` marks a jump."""
     import seekpath
+    import spglib
 
     from .build import _species
 
+    spglib.error.OLD_ERROR_HANDLING = False  # seekpath calls spglib
     structure = (crystal.cell / length_scale(crystal.atoms),
                  crystal.atoms.get_scaled_positions(), _species(crystal.atoms))
     try:
