@@ -1,0 +1,374 @@
+"""Group and phase velocities of a granular crystal; slowness and wave surfaces.
+
+Group velocity (Hellmann-Feynman): with the mass-weighted dynamical matrix
+``D(k)`` of :mod:`granphon.dynamics` (phase ``exp(i k.D_e)``) and its unit
+eigenvectors ``e_nu``,
+
+    v_nu(k) = d omega_nu / d k = Re(e_nu^H (dD/dk) e_nu) / (2 omega_nu),
+    dD/dk = sum_e i D_e H_e exp(i k.D_e) / sqrt(M_i M_j),
+
+exact (no finite difference).  In a degenerate set the eigenvectors are first
+rotated to diagonalise the derivative along ``direction`` (default ``k``), so the
+velocity along the path is that of each continuing branch.
+
+Long-wavelength acoustic limit (the method of long waves): expanding
+``D(k) = D_0 + D_1(k) + D_2(k)/2`` and eliminating every mode but the three rigid
+translations ``P`` (second-order perturbation theory, i.e. static condensation of
+the rotations and of the optical modes) gives ``omega^2 = eig Gamma(k)`` with the
+Christoffel-like tensor
+
+    Gamma(k) = P^T [D_2(k)/2 - D_1(k) D_0^+ D_1(k)] P = sum_cd Gamma_cd k_c k_d,
+
+returned by :func:`acoustic_tensor` in (m/s)^2.  Its eigenvalues along a unit
+direction are the squared sound speeds (phase = group speed along ``k`` for
+``k -> 0``); the rotational coupling lowers the transverse speeds (FCC in the
+paper's orientation along x: ``c_L = a sqrt((k_n + k_s)/m)``,
+``c_TR = a sqrt((k_n + k_s)/(2 m))`` instead of ``a sqrt((k_n + 3 k_s)/(2 m))``
+without it).  Rolling and twisting stiffness do not enter: a uniform rotation
+twists no contact.
+
+Slowness surface: ``s(n) = n / c(n)`` (s/m) for the three acoustic branches; wave
+(ray) surface: their group velocities ``v(n)`` (m/s) in the long-wave limit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .dynamics import as_kpoints
+from .errors import GranphonError
+
+__all__ = [
+    "group_velocity",
+    "phase_velocity",
+    "sound_speeds",
+    "acoustic_tensor",
+    "SlownessSurface",
+    "slowness_surface",
+]
+
+#: Relative frequency difference below which two modes count as degenerate.
+DEGENERACY_TOLERANCE = 1e-7
+
+
+def _mass_scaled_blocks(crystal):
+    c = crystal.contacts
+    n = crystal.n_beads
+    s = 1.0 / np.sqrt(crystal.mass_vector.reshape(n, 6))
+    blocks = crystal.offsite * s[c.i][:, :, None] * s[c.j][:, None, :]
+    onsite = crystal.onsite * s[:, :, None] * s[:, None, :]
+    return blocks, onsite
+
+
+def _assemble(crystal, weights: np.ndarray, blocks: np.ndarray) -> np.ndarray:
+    """``sum_e weights[..., e] * blocks[e]`` placed at bead pair (i_e, j_e):
+    weights (N, E) complex -> (N, 6n, 6n)."""
+    c = crystal.contacts
+    n = crystal.n_beads
+    N, E = weights.shape
+    pair = c.i * n + c.j
+    expanded = np.zeros((E, n * n, 36))
+    expanded[np.arange(E), pair] = blocks.reshape(E, 36)
+    full = (weights @ expanded.reshape(E, n * n * 36)).reshape(N, n, n, 6, 6)
+    return full.transpose(0, 1, 3, 2, 4).reshape(N, 6 * n, 6 * n)
+
+
+def _dD_dk(crystal, k: np.ndarray) -> np.ndarray:
+    """Derivative of the mass-scaled D(k): k (N, 3) -> (N, 3, 6n, 6n), (rad/s)^2 m."""
+    blocks, _ = _mass_scaled_blocks(crystal)
+    D = crystal.contacts.vector
+    phase = np.exp(1j * (k @ D.T))  # (N, E)
+    N = len(k)
+    w = (1j * phase[:, None, :] * D.T[None, :, :]).reshape(N * 3, -1)
+    dof = crystal.n_branches
+    return _assemble(crystal, w, blocks).reshape(N, 3, dof, dof)
+
+
+def _direction(direction, shape, name="direction") -> np.ndarray:
+    d = as_kpoints(direction, name)
+    d = np.broadcast_to(d, shape).reshape(-1, 3)
+    norm = np.linalg.norm(d, axis=1)
+    if np.any(norm == 0):
+        raise GranphonError(f"{name} must be non-zero vectors (any length)")
+    return d / norm[:, None]
+
+
+def _rotate_degenerate(omega, W):
+    """Unitary (N, nb, nb) that diagonalises ``W`` (N, nb, nb, Hermitian) inside each
+    set of degenerate ``omega`` (N, nb, ascending) and is the identity across sets."""
+    N, nb = omega.shape
+    scale = np.maximum(omega[:, -1:], 1e-300)
+    new = np.ones((N, nb), bool)
+    new[:, 1:] = np.diff(omega, axis=1) > DEGENERACY_TOLERANCE * scale
+    group = np.cumsum(new, axis=1)  # (N, nb) group id
+    same = group[:, :, None] == group[:, None, :]
+    Wm = np.where(same, W, 0.0)
+    bound = np.abs(Wm).sum(axis=(1, 2)) + 1.0
+    Wm = Wm + (group * (4.0 * bound[:, None]))[:, :, None] * np.eye(nb)
+    _, U = np.linalg.eigh(Wm)
+    return U
+
+
+def acoustic_tensor(crystal) -> np.ndarray:
+    """Long-wavelength acoustic tensor ``Gamma[c, d, i, j]`` in (m/s)^2.
+
+    ``omega^2 = eig_ij(sum_cd Gamma[c, d] k_c k_d) + O(k^4)`` for the three acoustic
+    branches (``i, j``: Cartesian components of the uniform translation), including
+    the condensation of rotations and optical modes (module docstring).  The sound
+    speeds along a unit vector ``n`` are the square roots of the eigenvalues of
+    ``sum_cd Gamma[c, d] n_c n_d``.
+
+    Returns
+    -------
+    ndarray (3, 3, 3, 3), real, symmetric in (c, d) and in (i, j).
+    """
+    blocks, onsite = _mass_scaled_blocks(crystal)
+    D = crystal.contacts.vector
+    n = crystal.n_beads
+    dof = 6 * n
+    D0 = _assemble(crystal, np.ones((1, len(D)), complex), blocks)[0]
+    D0 = D0 + _block_diag(onsite)
+    D0 = np.real(D0)
+    # D_1(k) = sum_c k_c i R_c with R_c = sum_e D_ec H_e (real, antisymmetric overall)
+    R = np.real(_assemble(crystal, D.T.astype(complex), blocks))  # (3, dof, dof)
+    # D_2(k) = -sum_cd k_c k_d S_cd with S_cd = sum_e D_ec D_ed H_e
+    DD = (D[:, :, None] * D[:, None, :]).reshape(len(D), 9).T  # (9, E)
+    S = np.real(_assemble(crystal, DD.astype(complex), blocks)).reshape(3, 3, dof, dof)
+    mass = crystal.mass
+    P = np.zeros((dof, 3))
+    for a in range(3):
+        P[6 * np.arange(n) + a, a] = np.sqrt(mass)
+    P /= np.sqrt(mass.sum())
+    G = np.linalg.pinv(D0, rcond=1e-10, hermitian=True)
+    Q = np.eye(dof) - P @ P.T
+    G = Q @ G @ Q
+    # Gamma_cd = P^T [-S_cd / 2 + R_c G R_d] P   (i R_c G i R_d = -R_c G R_d)
+    RP = np.einsum("cxy,yj->cxj", R, P)  # (3, dof, 3)
+    coupling = np.einsum("cxi,xy,dyj->cdij", RP, G, RP)  # P^T R_c^T G R_d P
+    # R_c^T = -R_c, so P^T R_c G R_d P = -coupling
+    second = np.einsum("xi,cdxy,yj->cdij", P, S, P)
+    gamma = -0.5 * second - coupling
+    gamma = 0.5 * (gamma + gamma.transpose(1, 0, 2, 3))
+    gamma = 0.5 * (gamma + gamma.transpose(0, 1, 3, 2))
+    return gamma
+
+
+def _block_diag(onsite: np.ndarray) -> np.ndarray:
+    n = len(onsite)
+    out = np.zeros((6 * n, 6 * n))
+    for b in range(n):  # n beads per cell: tiny
+        out[6 * b : 6 * b + 6, 6 * b : 6 * b + 6] = onsite[b]
+    return out
+
+
+def _acoustic(crystal, directions: np.ndarray):
+    """Speeds (N, 3) ascending, polarisations (N, 3, 3) (columns), group velocities
+    (N, 3, 3) [direction, branch, component] in the long-wave limit."""
+    gamma = acoustic_tensor(crystal)
+    A = np.einsum("nc,nd,cdij->nij", directions, directions, gamma)
+    lam, vec = np.linalg.eigh(A)
+    scale = np.max(np.abs(lam), axis=1, keepdims=True)
+    if np.any(lam < -1e-9 * scale):
+        raise GranphonError(
+            "the long-wave acoustic tensor is not positive: the packing is unstable against "
+            "some homogeneous strain; check the contacts and stiffnesses"
+        )
+    c = np.sqrt(np.clip(lam, 0, None))
+    # v_c = sum_d e^T Gamma_cd e n_d / c  (degenerate sets: rotate along n, diagonal anyway)
+    num = np.einsum("nib,cdij,njb,nd->nbc", vec, gamma, vec, directions)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = np.where(c[:, :, None] > 0, num / c[:, :, None], 0.0)
+    return c, vec, v
+
+
+def sound_speeds(crystal, direction) -> np.ndarray:
+    """Long-wavelength sound speeds (m/s) of the three acoustic branches along
+    ``direction`` (..., 3) (any length) -> (..., 3), ascending (for FCC along a
+    four-fold axis: TR, TR, L)."""
+    d = as_kpoints(direction, "direction")
+    dirs = _direction(d, d.shape)
+    c, _, _ = _acoustic(crystal, dirs)
+    return c.reshape(d.shape[:-1] + (3,))
+
+
+def phase_velocity(crystal, direction, wavenumber=None) -> np.ndarray:
+    """Phase velocities ``omega / |k|`` (m/s).
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    direction : array (..., 3)
+        Propagation directions (any length).
+    wavenumber : float or array (...), optional
+        ``|k|`` in rad/m.  Omitted: the long-wavelength limit of the three acoustic
+        branches, (..., 3) ascending (:func:`sound_speeds`).
+
+    Returns
+    -------
+    ndarray (..., 3) without ``wavenumber``; (..., 6n) with it (all branches, in
+    ascending frequency).
+    """
+    if wavenumber is None:
+        return sound_speeds(crystal, direction)
+    d = as_kpoints(direction, "direction")
+    q = np.asarray(wavenumber, float)
+    if not np.all(np.isfinite(q)) or np.any(q <= 0):
+        raise GranphonError(f"wavenumber must be positive and finite (rad/m), got {wavenumber!r}")
+    shape = np.broadcast_shapes(d.shape[:-1], q.shape)
+    dirs = _direction(np.broadcast_to(d, shape + (3,)), shape + (3,))
+    qq = np.broadcast_to(q, shape).reshape(-1)
+    omega = crystal.omega(dirs * qq[:, None])
+    return (omega / qq[:, None]).reshape(shape + (crystal.n_branches,))
+
+
+def group_velocity(crystal, k, direction=None) -> np.ndarray:
+    """Group velocities ``d omega / d k`` (m/s) of every branch.
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    k : array (..., 3)
+        Cartesian wave vectors, rad/m.
+    direction : array (3,) or (..., 3), optional
+        Direction used to resolve degenerate branches (default ``k``); required where
+        ``k = 0``, where the acoustic velocities are the long-wavelength limit along
+        it.
+
+    Returns
+    -------
+    ndarray (..., 6n, 3)
+        ``v[..., nu, c]`` for the branches in ascending frequency at each ``k`` (as
+        :meth:`GranularCrystal.omega`).
+
+    Raises
+    ------
+    GranphonError
+        ``k = 0`` without a ``direction``.
+    """
+    k = as_kpoints(k)
+    flat = k.reshape(-1, 3)
+    N = len(flat)
+    nb = crystal.n_branches
+    knorm = np.linalg.norm(flat, axis=1)
+    at_gamma = knorm == 0
+    if direction is None:
+        if np.any(at_gamma):
+            raise GranphonError(
+                "the acoustic group velocities at k = 0 depend on the direction of approach: "
+                "pass direction=(dx, dy, dz)"
+            )
+        dirs = flat / knorm[:, None]
+    else:
+        dirs = _direction(direction, k.shape)
+    out = np.empty((N, nb, 3))
+    step = max(1, 2**24 // (16 * 4 * nb * nb))
+    for s in range(0, N, step):
+        kk, dd = flat[s : s + step], dirs[s : s + step]
+        modes = crystal.modes(kk)
+        E = modes.eigenvectors
+        dD = _dD_dk(crystal, kk)  # (n, 3, nb, nb)
+        V = np.einsum("nxa,ncxy,nyb->ncab", E.conj(), dD, E)
+        W = np.einsum("nc,ncab->nab", dd, V)
+        U = _rotate_degenerate(modes.omega, W)
+        diag = np.real(np.einsum("nab,ncad,ndb->nbc", U.conj(), V, U))
+        w = modes.omega
+        with np.errstate(invalid="ignore", divide="ignore"):
+            v = np.where(w[:, :, None] > 0, diag / (2 * w[:, :, None]), 0.0)
+        out[s : s + step] = v
+    if np.any(at_gamma):
+        _, _, v_ac = _acoustic(crystal, dirs[at_gamma])
+        out[at_gamma, :3] = v_ac
+    return out.reshape(k.shape[:-1] + (nb, 3))
+
+
+@dataclass
+class SlownessSurface:
+    """Long-wavelength slowness and wave surfaces of the three acoustic branches.
+
+    Attributes
+    ----------
+    directions : ndarray (N, 3)
+        Unit propagation directions ``n``.
+    angle : ndarray (N,)
+        Angle in the plane (rad) from its first in-plane axis, if sampled in a plane.
+    plane_axes : ndarray (2, 3)
+        The two orthonormal in-plane axes.
+    phase_speed : ndarray (N, 3)
+        Sound speeds ``c(n)`` in m/s, ascending per direction.
+    slowness : ndarray (N, 3, 3)
+        Slowness vectors ``n / c`` (s/m), [direction, branch, component].
+    group_velocity : ndarray (N, 3, 3)
+        Energy (ray) velocities in m/s, [direction, branch, component]: the wave surface.
+    longitudinal : ndarray (N, 3)
+        ``(n . polarisation)^2`` of each branch (1 for pure L, 0 for pure transverse).
+    """
+
+    directions: np.ndarray
+    angle: np.ndarray
+    plane_axes: np.ndarray
+    phase_speed: np.ndarray
+    slowness: np.ndarray
+    group_velocity: np.ndarray
+    longitudinal: np.ndarray
+
+
+_PLANES = {"xy": ((1, 0, 0), (0, 1, 0)), "xz": ((1, 0, 0), (0, 0, 1)),
+           "yz": ((0, 1, 0), (0, 0, 1))}
+
+
+def slowness_surface(crystal, plane="xy", npoints: int = 361) -> SlownessSurface:
+    """Slowness and wave surfaces of the acoustic branches in a plane of directions.
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    plane : "xy", "xz", "yz", a normal vector (3,), or a (2, 3) pair of in-plane axes
+        The directions ``n(theta) = cos(theta) e1 + sin(theta) e2`` are sampled in it.
+    npoints : int
+        Number of angles in ``[0, 2 pi]``.
+
+    Returns
+    -------
+    SlownessSurface
+    """
+    try:
+        npoints = int(npoints)
+    except (TypeError, ValueError):
+        raise GranphonError(f"npoints must be an integer, got {npoints!r}") from None
+    if npoints < 3:
+        raise GranphonError(f"npoints must be at least 3, got {npoints}")
+    if isinstance(plane, str):
+        if plane not in _PLANES:
+            raise GranphonError(f"unknown plane {plane!r}: use 'xy', 'xz', 'yz' or a normal vector")
+        e1, e2 = (np.asarray(v, float) for v in _PLANES[plane])
+    else:
+        arr = np.asarray(plane, float)
+        if arr.shape == (3,) and np.all(np.isfinite(arr)) and np.linalg.norm(arr) > 0:
+            nrm = arr / np.linalg.norm(arr)
+            trial = np.eye(3)[int(np.argmin(np.abs(nrm)))]
+            e1 = np.cross(nrm, trial)
+            e1 /= np.linalg.norm(e1)
+            e2 = np.cross(nrm, e1)
+        elif arr.shape == (2, 3) and np.all(np.isfinite(arr)):
+            e1 = arr[0] / np.linalg.norm(arr[0])
+            e2 = arr[1] - (arr[1] @ e1) * e1
+            if np.linalg.norm(e2) < 1e-12:
+                raise GranphonError("the two in-plane axes are parallel: give independent ones")
+            e2 /= np.linalg.norm(e2)
+        else:
+            raise GranphonError(
+                f"plane must be 'xy', 'xz', 'yz', a non-zero normal (3,) or two axes (2, 3); "
+                f"got {plane!r}"
+            )
+    theta = np.linspace(0, 2 * np.pi, npoints)
+    n = np.cos(theta)[:, None] * e1 + np.sin(theta)[:, None] * e2
+    c, pol, v = _acoustic(crystal, n)
+    with np.errstate(divide="ignore"):
+        slow = n[:, None, :] / c[:, :, None]
+    longitudinal = np.einsum("nc,ncb->nb", n, pol) ** 2
+    return SlownessSurface(
+        directions=n, angle=theta, plane_axes=np.stack([e1, e2]), phase_speed=c,
+        slowness=slow, group_velocity=v, longitudinal=longitudinal,
+    )
