@@ -1,0 +1,46 @@
+"""``granphon long-wavelength``: discrete vs continuum limits as k -> 0."""
+
+from __future__ import annotations
+
+__all__ = ["Command"]
+
+
+class Command:
+    name = "long-wavelength"
+    help = "k -> 0 comparison table: discrete vs classical/Cosserat/enhanced/second-gradient"
+    description = (
+        "For one propagation direction, fit the discrete and continuum dispersion at small k: "
+        "acoustic phase speeds c (m/s) and dispersion gamma (omega ~ c k (1 + gamma (ka)^2)), "
+        "and for the rotational branches omega_0 (rad/s) and 320 beta "
+        "(omega ~ omega_0 (1 + beta (ka)^2); FCC along x: -11 (RT), -10 (R)). Default: the "
+        "paper's FCC glass-bead crystal along x. An asterisk marks an unstable model."
+    )
+
+    @staticmethod
+    def add_arguments(parser) -> None:
+        from granphon.cli.common import add_crystal_arguments
+
+        add_crystal_arguments(parser)
+        g = parser.add_argument_group("comparison")
+        g.add_argument("--direction", default="1,0,0",
+                       help="Cartesian propagation direction, e.g. 1,0,0 or 1,1,1 (any length)")
+        g.add_argument("--models", default="classical,cosserat,enhanced,second-gradient",
+                       help="comma-separated continuum models")
+        g.add_argument("--ka-max", type=float, default=0.04,
+                       help="largest sampled k a (dimensionless) of the fits")
+        g.add_argument("--markdown", action="store_true", help="print a Markdown table")
+
+    @staticmethod
+    def run(args) -> int:
+        from granphon.cli.common import crystal_from_args
+        from granphon.continuum import long_wavelength
+
+        crystal = crystal_from_args(args)
+        names = [n.strip() for n in args.models.split(",") if n.strip()]
+        lw = long_wavelength(crystal, args.direction, models=names, ka_max=args.ka_max)
+        c = crystal.contact
+        d = ", ".join(f"{x:.4g}" for x in lw.direction)
+        print(f"# {args.lattice}, direction ({d}), a = {lw.diameter:.4g} m, k_n = {c.k_n:.5g} "
+              f"N/m, k_s = {c.k_s:.5g} N/m, g_b = {c.g_b:.4g}, g_t = {c.g_t:.4g} N m/rad")
+        print(lw.table("markdown" if args.markdown else "text"))
+        return 0
