@@ -1,0 +1,596 @@
+"""Time-domain wave propagation in a periodic bead packing, read as a dispersion map.
+
+The paper's numerical check of the discrete model (Sec. ``secsimu``, figures
+``figSimNonCoh`` and ``figSimCoh``): a periodic supercell of square layers (4 x 4
+beads, 200 layers, 3200 beads) is excited on its second layer -- a velocity along
+the propagation direction for the L mode, a transverse velocity for the TR/RT
+modes, an angular velocity and a rotation angle about the propagation direction for
+the R mode -- and the layer-averaged velocities, angular velocities and rotations,
+sampled every ``sample_dt``, are Fourier transformed in time and space.  The
+ridges of the FFT magnitude are the dispersion branches of the discrete model
+(eqs. ``eqmottrans``, ``eqmotrot``), computed here from the crystal's own
+force-constant blocks, so they can be held against ``crystal.omega``.
+
+>>> import granphon
+>>> from granphon.simulate import wave_propagation
+>>> res = wave_propagation(granphon.paper_crystal(), "T", n_layers=64, cross_section=(2, 2),
+...                        n_samples=256)
+>>> k, omega, magnitude = res.dispersion()          # rad/m, rad/s, (n_omega, n_k)
+
+Integrator: velocity Verlet (symplectic, second order) for translations and
+rotations; see :mod:`granphon.simulate.integrate` for the kernel.  Numerical
+dispersion of Verlet: a mode of frequency ``omega`` oscillates at
+``(2/dt) arcsin(omega dt / 2)``; the automatic step keeps that shift at the highest
+frequency below ``accuracy`` frequency bins.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..contacts import HertzMindlin
+from ..errors import GranphonError
+from .integrate import HertzKernel, LinearKernel, max_stable_step
+from .spectral import MIN_SAMPLES, Ridges, dispersion_map, find_ridges
+from .supercell import LayeredSupercell, layered_supercell
+
+__all__ = [
+    "wave_propagation",
+    "WavePropagation",
+    "InitialState",
+    "EnergyHistory",
+    "dispersion_map",
+    "find_ridges",
+    "Ridges",
+    "LayeredSupercell",
+    "layered_supercell",
+    "choose_time_step",
+    "initial_state",
+    "supercell_omega_max",
+    "EXCITATIONS",
+    "COMPONENTS",
+]
+
+#: Built-in excitations of the second layer (paper, Sec. ``secsimu``).
+EXCITATIONS = ("L", "T", "R")
+
+#: Signals recorded per layer: velocity ``v``, angular velocity ``w``, displacement ``u``,
+#: rotation ``r``; along ``l`` (propagation), ``t1``, ``t2`` (transverse) or x, y, z.
+COMPONENTS = tuple(f"{q}_{a}" for q in "vwur" for a in ("l", "t1", "t2", "x", "y", "z")) + (
+    "kinetic",
+)
+
+#: Runs with more bead-steps than this show a progress bar by default.
+PROGRESS_BEAD_STEPS = 5e7
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """A user-given initial state of the supercell.
+
+    Attributes
+    ----------
+    displacement : array (N, 6) or (n_layers, 6), optional
+        ``(u_x, u_y, u_z, w_x, w_y, w_z)`` per bead (m, rad), or per layer (applied to
+        every bead of the layer).  Bead order and layers: :func:`layered_supercell`.
+    velocity : array (N, 6) or (n_layers, 6), optional
+        Velocities and angular velocities (m/s, rad/s), same layouts.
+    """
+
+    displacement: np.ndarray | None = None
+    velocity: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class EnergyHistory:
+    """Energies of the supercell at every sample (J), shape (n_samples,) each.
+
+    ``kinetic`` uses the synchronous velocity ``v_n`` of velocity Verlet and
+    ``potential`` the exact contact energy ``1/2 q_n . K q_n`` (plus the Hertz
+    correction in the nonlinear model); their sum ``total`` oscillates by a relative
+    ``O((omega dt)^2)``.  ``shadow`` is the quadratic invariant that the scheme
+    conserves exactly in the linear model (to round-off),
+    ``1/2 v_{n-1/2} . M v_{n+1/2} + 1/2 q_n . K q_n = total - dt^2/8 a_n . M a_n``;
+    NaN in the nonlinear model.
+    """
+
+    time: np.ndarray
+    kinetic: np.ndarray
+    potential: np.ndarray
+    total: np.ndarray
+    shadow: np.ndarray
+
+    def drift(self, which: str = "shadow") -> float:
+        """Largest relative deviation ``max |E_n - E_0| / E_0`` of ``which`` energy."""
+        e = getattr(self, which)
+        return float(np.max(np.abs(e - e[0])) / abs(e[0]))
+
+
+def choose_time_step(omega_max: float, sample_dt: float, n_samples: int,
+                     accuracy: float = 0.5) -> tuple[float, int]:
+    """Verlet step (s) and steps per sample for an accurate dispersion map.
+
+    The step divides ``sample_dt`` and keeps the Verlet frequency shift of the fastest
+    mode, ``(2/dt) arcsin(omega_max dt / 2) - omega_max``, below ``accuracy`` times the
+    frequency bin ``2 pi / (n_samples sample_dt)``.
+
+    Returns
+    -------
+    dt : float
+        Time step, s.
+    substeps : int
+        ``sample_dt / dt``.
+    """
+    if not 0 < accuracy:
+        raise GranphonError(f"accuracy must be a positive number of bins, got {accuracy!r}")
+    tol = accuracy * 2 * np.pi / (n_samples * sample_dt)
+    n = max(1, math.ceil(sample_dt * omega_max / 1.9))
+    while True:
+        dt = sample_dt / n
+        shift = 2 / dt * np.arcsin(min(1.0, omega_max * dt / 2)) - omega_max
+        if shift <= tol:
+            return dt, n
+        n += 1
+
+
+def _check_int(name, value, minimum):
+    try:
+        iv = int(value)
+    except (TypeError, ValueError):
+        raise GranphonError(f"{name} must be an integer >= {minimum}, got {value!r}") from None
+    if iv != value or iv < minimum:
+        raise GranphonError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return iv
+
+
+def _check_positive(name, value):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise GranphonError(f"{name} must be a positive number, got {value!r}") from None
+    if not np.isfinite(v) or v <= 0:
+        raise GranphonError(f"{name} must be a positive finite number, got {value!r}")
+    return v
+
+
+def _per_bead(arr, sc: LayeredSupercell, name: str) -> np.ndarray:
+    if arr is None:
+        return np.zeros((sc.n_beads, 6))
+    a = np.asarray(arr, float)
+    if a.shape == (sc.n_layers, 6):
+        a = a[sc.layer]
+    if a.shape != (sc.n_beads, 6):
+        raise GranphonError(
+            f"initial {name} must have shape (n_beads, 6) = {(sc.n_beads, 6)} or (n_layers, 6) "
+            f"= {(sc.n_layers, 6)} (SI: m and rad, or m/s and rad/s), got {a.shape}"
+        )
+    if not np.all(np.isfinite(a)):
+        raise GranphonError(f"initial {name} contains NaN or infinite values")
+    return np.ascontiguousarray(a)
+
+
+def _check_excitation(excitation) -> None:
+    if isinstance(excitation, InitialState):
+        return
+    if not isinstance(excitation, str) or excitation.upper() not in EXCITATIONS:
+        raise GranphonError(
+            f"unknown excitation {excitation!r}: use 'L' (velocity along the propagation "
+            "direction), 'T' (transverse velocity), 'R' (angular velocity and rotation about "
+            "the propagation direction) or a granphon.simulate.InitialState"
+        )
+
+
+def initial_state(excitation, sc: LayeredSupercell, amplitude: float = 1e-5,
+                  polarization=None, omega_max: float | None = None):
+    """Initial displacements and velocities of every bead for an excitation.
+
+    Parameters are those of :func:`wave_propagation` (``sc`` the supercell,
+    ``omega_max`` in rad/s, needed by ``"R"``; default: the supercell's).
+
+    Returns
+    -------
+    q0 : ndarray (N, 6)
+        Displacements and rotations, m and rad.
+    v0 : ndarray (N, 6)
+        Velocities and angular velocities, m/s and rad/s.
+    """
+    if omega_max is None:
+        omega_max = supercell_omega_max(sc)
+    _check_excitation(excitation)
+    if isinstance(excitation, InitialState):
+        return (_per_bead(excitation.displacement, sc, "displacement"),
+                _per_bead(excitation.velocity, sc, "velocity"))
+    kind = excitation.upper()
+    q0 = np.zeros((sc.n_beads, 6))
+    v0 = np.zeros((sc.n_beads, 6))
+    excited = sc.layer == 1  # the paper's "second layer"
+    d = sc.direction
+    if kind == "L":
+        v0[excited, :3] = amplitude * d
+    elif kind == "T":
+        t = sc.transverse[0] if polarization is None else np.asarray(polarization, float)
+        if t.shape != (3,) or not np.all(np.isfinite(t)) or np.linalg.norm(t) == 0:
+            raise GranphonError(f"polarization must be a non-zero 3-vector, got {polarization!r}")
+        t = t - (t @ d) * d
+        if np.linalg.norm(t) < 1e-9:
+            raise GranphonError(
+                "polarization is parallel to the propagation direction: a T excitation needs "
+                "a transverse vector (or use excitation='L')"
+            )
+        v0[excited, :3] = amplitude * t / np.linalg.norm(t)
+    else:  # R: angular velocity and rotation angle about the direction
+        radius = sc.crystal.diameter[sc.basis[excited]][:, None] / 2
+        spin = amplitude / radius  # rad/s, the contact-point speed equals the amplitude
+        v0[excited, 3:] = spin * d
+        q0[excited, 3:] = spin / omega_max * d  # rad; comparable spectral weight
+    return q0, v0
+
+
+class WavePropagation:
+    """Result of :func:`wave_propagation`: layer-averaged signals and their analysis.
+
+    Attributes
+    ----------
+    supercell : LayeredSupercell
+    excitation : str or InitialState
+    time : ndarray (n_samples,)
+        Sample times, s (the first sample is the initial state).
+    sample_dt, dt : float
+        Sampling interval and integration step, s.
+    substeps : int
+        Integration steps per sample.
+    omega_max : float
+        Highest angular frequency of the supercell (rad/s), from the crystal's modes at
+        the supercell's Bloch vectors.
+    displacement, rotation : ndarray (n_samples, n_layers, 3)
+        Layer averages of ``u`` (m) and ``w`` (rad), Cartesian.
+    velocity, angular_velocity : ndarray (n_samples, n_layers, 3)
+        Layer averages of ``du/dt`` (m/s) and ``dw/dt`` (rad/s), Cartesian.
+    energy : EnergyHistory
+    nonlinear : bool
+    final_displacement, final_velocity : ndarray (N, 6)
+        State of every bead at the last sample (m, rad; m/s, rad/s).
+    elapsed : float
+        Wall time of the integration, s.
+    """
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    @property
+    def n_samples(self) -> int:
+        return len(self.time)
+
+    @property
+    def crystal(self):
+        return self.supercell.crystal
+
+    @property
+    def bead_steps_per_second(self) -> float:
+        """Integration speed: beads times steps over wall time."""
+        steps = (self.n_samples - 1) * self.substeps
+        return self.supercell.n_beads * steps / self.elapsed
+
+    def _frame(self, axis: str) -> np.ndarray:
+        frames = {
+            "l": self.supercell.direction,
+            "t1": self.supercell.transverse[0],
+            "t2": self.supercell.transverse[1],
+            "x": np.array([1.0, 0, 0]),
+            "y": np.array([0, 1.0, 0]),
+            "z": np.array([0, 0, 1.0]),
+        }
+        return frames[axis]
+
+    def signal(self, component: str) -> np.ndarray:
+        """Layer-averaged signal ``component`` (see :data:`COMPONENTS`), shape
+        (n_samples, n_layers): e.g. ``"v_l"`` the velocity along the propagation
+        direction (m/s), ``"w_l"`` the angular velocity about it (rad/s), ``"r_t2"`` the
+        rotation about the second transverse axis (rad), ``"u_x"`` (m)."""
+        if component not in COMPONENTS or component == "kinetic":
+            raise GranphonError(
+                f"unknown signal {component!r}: use one of {', '.join(COMPONENTS[:-1])} "
+                "(v velocity, w angular velocity, u displacement, r rotation; along l, t1, t2 "
+                "or x, y, z)"
+            )
+        q, axis = component.split("_")
+        data = {"v": self.velocity, "w": self.angular_velocity, "u": self.displacement,
+                "r": self.rotation}[q]
+        return data @ self._frame(axis)
+
+    def default_component(self) -> str:
+        """The component shown by default: the kinetic-energy map."""
+        return "kinetic"
+
+    def dispersion(self, component: str | None = None, window="hann"):
+        """2D-FFT dispersion map (see :func:`dispersion_map`).
+
+        Parameters
+        ----------
+        component : str, optional
+            A signal of :meth:`signal`, or ``"kinetic"`` (default): the kinetic-energy
+            map ``sqrt(sum_c M_c |S_c|^2)`` over the three velocities (weight ``m``) and
+            three angular velocities (weight ``I``), which shows every excited branch with
+            its share of the kinetic energy (m/s kg^1/2 units).
+        window : {"hann", "boxcar", None}
+
+        Returns
+        -------
+        k : ndarray (n_k,), rad/m, >= 0
+        omega : ndarray (n_w,), rad/s, >= 0
+        magnitude : ndarray (n_w, n_k)
+        """
+        component = self.default_component() if component is None else component
+        d = self.supercell.layer_spacing
+        if component != "kinetic":
+            return dispersion_map(self.signal(component), d, self.sample_dt, window)
+        cr = self.crystal
+        m = float(np.mean(cr.mass))
+        inertia = float(np.mean(cr.inertia))
+        total = None
+        for data, weight in ((self.velocity, m), (self.angular_velocity, inertia)):
+            for c in range(3):
+                k, omega, mag = dispersion_map(data[:, :, c], d, self.sample_dt, window)
+                total = weight * mag**2 if total is None else total + weight * mag**2
+        return k, omega, np.sqrt(total)
+
+    def ridges(self, component: str | None = None, window="hann", **kwargs) -> Ridges:
+        """Ridges of :meth:`dispersion` (peak frequencies per k, per branch where
+        separable); keyword arguments go to :func:`find_ridges`.  The static content
+        below one frequency bin is ignored."""
+        k, omega, mag = self.dispersion(component, window)
+        kwargs.setdefault("omega_min", 1.5 * omega[1])
+        return find_ridges(k, omega, mag, **kwargs)
+
+    def branches(self, k=None) -> tuple[np.ndarray, np.ndarray]:
+        """The discrete model's branches along the propagation direction.
+
+        Parameters
+        ----------
+        k : array (n,), optional
+            Wave numbers (rad/m); default the map's.
+
+        Returns
+        -------
+        k : ndarray (n,), rad/m
+        omega : ndarray (n, 6 n_basis), rad/s, ascending (``crystal.omega``)
+        """
+        if k is None:
+            k = 2 * np.pi * np.arange(self.supercell.n_layers // 2 + 1) / self.supercell.length
+        k = np.asarray(k, float)
+        return k, self.crystal.omega(k[:, None] * self.supercell.direction)
+
+
+def _layer_matrix(sc: LayeredSupercell):
+    import scipy.sparse as sp
+
+    counts = sc.beads_per_layer
+    data = 1.0 / counts[sc.layer]
+    return sp.csr_array((data, (sc.layer, np.arange(sc.n_beads))),
+                        shape=(sc.n_layers, sc.n_beads))
+
+
+def supercell_omega_max(sc: LayeredSupercell) -> float:
+    """Highest angular frequency (rad/s) of the supercell: the crystal's modes at the
+    Bloch vectors the supercell folds onto its Gamma point."""
+    return float(np.max(sc.crystal.omega(sc.kpoints)))
+
+
+def wave_propagation(
+    crystal,
+    excitation="L",
+    n_layers: int = 200,
+    cross_section: tuple[int, int] = (4, 4),
+    n_samples: int = 2048,
+    sample_dt: float = 1e-6,
+    *,
+    direction=(1.0, 0.0, 0.0),
+    amplitude: float = 1e-5,
+    polarization=None,
+    dt: float | None = None,
+    accuracy: float = 0.5,
+    nonlinear: bool | HertzMindlin = False,
+    progress: bool | None = None,
+) -> WavePropagation:
+    """Simulate a wave excited on one layer of a periodic supercell (Sec. ``secsimu``).
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+        The primitive crystal (its ``onsite``/``offsite`` blocks are the model).
+    excitation : {"L", "T", "R"} or InitialState
+        ``"L"``: every bead of the second layer gets the velocity ``amplitude`` along
+        ``direction``; ``"T"``: along ``polarization`` (default the first in-plane
+        lattice direction, y for the paper's FCC); ``"R"``: the angular velocity
+        ``amplitude / r`` (rad/s, r the bead radius) about ``direction`` and the rotation
+        angle ``amplitude / (r omega_max)`` (rad).  An :class:`InitialState` gives any
+        displacements and velocities.
+    n_layers : int
+        Layers along ``direction`` (paper: 200); a multiple of the stacking period.
+    cross_section : (int, int)
+        Repetitions of the in-plane lattice vectors (paper: (4, 4)).
+    n_samples : int
+        Number of samples (paper: 2048), at least 16.
+    sample_dt : float
+        Sampling interval, s (paper: 1e-6).
+    direction : array (3,)
+        Propagation direction (Cartesian), normal to lattice planes.
+    amplitude : float
+        Excitation velocity, m/s (matters only in the nonlinear model).
+    polarization : array (3,), optional
+        Direction of the ``"T"`` excitation (projected perpendicular to ``direction``).
+    dt : float, optional
+        Integration step, s; must divide ``sample_dt`` and be stable,
+        ``dt omega_max < 2``.  Default: :func:`choose_time_step` with ``accuracy``.
+    accuracy : float
+        Largest Verlet frequency shift at ``omega_max``, in frequency bins, for the
+        automatic step.
+    nonlinear : bool or HertzMindlin
+        ``True`` or a :class:`~granphon.HertzMindlin` law: Hertz's normal force around
+        the static overlap (see :class:`~granphon.simulate.integrate.HertzKernel`);
+        ``True`` takes the law from ``crystal.contact``.
+    progress : bool, optional
+        Show a tqdm bar; default for runs above 5e7 bead-steps.
+
+    Returns
+    -------
+    WavePropagation
+
+    Raises
+    ------
+    GranphonError
+        Unstable or non-dividing ``dt``, too few samples, a supercell that does not fit
+        the lattice, an unknown excitation, a Hertz law that does not match the crystal.
+    """
+    import time as _time
+
+    n_samples = _check_int("n_samples", n_samples, 1)
+    if n_samples < MIN_SAMPLES:
+        raise GranphonError(
+            f"n_samples = {n_samples} is too few for an FFT: record at least {MIN_SAMPLES} "
+            "samples (the paper uses 2048; the frequency resolution is "
+            "2 pi / (n_samples sample_dt))"
+        )
+    sample_dt = _check_positive("sample_dt (s)", sample_dt)
+    amplitude = _check_positive("amplitude (m/s)", amplitude)
+    _check_excitation(excitation)
+    sc = layered_supercell(crystal, n_layers, cross_section, direction)
+    omega_max = supercell_omega_max(sc)
+    if dt is None:
+        dt, substeps = choose_time_step(omega_max, sample_dt, n_samples, accuracy)
+    else:
+        dt = _check_positive("dt (s)", dt)
+        if dt * omega_max >= 2.0:
+            raise GranphonError(
+                f"time step dt = {dt:.4g} s is unstable: velocity Verlet needs dt * omega_max "
+                f"< 2, and the highest frequency of this supercell is omega_max = "
+                f"{omega_max:.4g} rad/s (dt * omega_max = {dt * omega_max:.3g}); use dt < "
+                f"{max_stable_step(omega_max):.4g} s, or leave dt=None to choose it from "
+                "omega_max"
+            )
+        ratio = sample_dt / dt
+        substeps = int(round(ratio))
+        if substeps < 1 or abs(ratio - substeps) > 1e-9 * ratio:
+            raise GranphonError(
+                f"dt = {dt:.6g} s must divide sample_dt = {sample_dt:.6g} s (ratio {ratio:.6g}): "
+                f"use e.g. dt = {sample_dt / max(1, math.ceil(ratio)):.6g} s"
+            )
+        dt = sample_dt / substeps
+    if sample_dt * omega_max >= np.pi:
+        warnings.warn(
+            f"sample_dt = {sample_dt:.4g} s undersamples the highest frequency "
+            f"(omega_max = {omega_max:.4g} rad/s > Nyquist {np.pi / sample_dt:.4g} rad/s): the "
+            "map will alias; use sample_dt < pi / omega_max",
+            stacklevel=2,
+        )
+    hertz = None
+    if nonlinear is True:
+        hertz = crystal.contact
+        if not isinstance(hertz, HertzMindlin):
+            raise GranphonError(
+                "nonlinear=True needs a crystal built with a HertzMindlin contact law; this one "
+                f"has {type(hertz).__name__}: pass nonlinear=HertzMindlin(...) (the law the "
+                "contacts linearise, e.g. granphon.paper_glass())"
+            )
+    elif isinstance(nonlinear, HertzMindlin):
+        hertz = nonlinear
+    elif nonlinear not in (False, None):
+        raise GranphonError(
+            f"nonlinear must be False, True or a HertzMindlin law, got {nonlinear!r}"
+        )
+    if hertz is not None:
+        con = crystal.contacts
+        k_n = np.asarray(hertz.stiffness(con.r_i, con.r_j)[0])
+        if not np.allclose(k_n, con.k_n, rtol=1e-6):
+            raise GranphonError(
+                f"the Hertz law's normal stiffness ({k_n.min():.6g} N/m) does not match the "
+                f"crystal's contacts ({con.k_n.min():.6g} N/m): build the crystal from that law "
+                "(GranularCrystal(atoms, hertz) or its hertz.linearize(diameter))"
+            )
+        kernel = HertzKernel(sc, hertz, scale=dt**2)
+        lin = LinearKernel(sc, scale=dt**2)
+    else:
+        kernel = LinearKernel(sc, scale=dt**2)
+        lin = kernel
+    q0, v0 = initial_state(excitation, sc, amplitude, polarization, omega_max)
+
+    N, L = sc.n_beads, sc.n_layers
+    M = sc.mass_vector
+    avg = _layer_matrix(sc)
+    rec_q = np.empty((n_samples, L, 6))
+    rec_v = np.empty((n_samples, L, 6))
+    kin = np.empty(n_samples)
+    pot = np.empty(n_samples)
+    shadow = np.empty(n_samples)
+    q = np.ascontiguousarray(q0, float).copy()
+    a = np.empty((N, 6))
+    kernel(q, a)
+    s = dt * v0 + 0.5 * a  # s_{1/2} = dt v_{1/2}
+    a_lin = np.empty((N, 6)) if hertz is not None else a
+    dt2 = dt * dt
+
+    def record(n: int) -> None:
+        v = (s - 0.5 * a) / dt
+        rec_q[n] = avg @ q
+        rec_v[n] = avg @ v
+        kin[n] = 0.5 * np.sum(M * v * v)
+        if hertz is None:
+            pot[n] = -0.5 * np.sum(q * M * a) / dt2
+            shadow[n] = 0.5 * np.sum(M * (s - a) * s) / dt2 + pot[n]
+        else:
+            lin(q, a_lin)
+            e = -0.5 * np.sum(q * M * a_lin) / dt2
+            for b in range(kernel.n_basis):
+                x = kernel.overlap_change(b, lin.buffers[b], kernel.x[b])
+                e += 0.5 * float(np.sum(kernel.correction_energy(b, x)))
+            pot[n] = e
+            shadow[n] = np.nan
+
+    if progress is None:
+        progress = N * substeps * n_samples > PROGRESS_BEAD_STEPS
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=n_samples - 1, desc=f"wave propagation ({N} beads)", unit="sample")
+    record(0)
+    t0 = _time.perf_counter()
+    for n in range(1, n_samples):
+        for _ in range(substeps):
+            q += s
+            kernel(q, a)
+            s += a
+        record(n)
+        if bar is not None:
+            bar.update(1)
+        if not np.isfinite(kin[n]):
+            raise GranphonError(  # pragma: no cover - the step guard prevents it
+                f"the simulation diverged at t = {n * sample_dt:.4g} s: reduce dt"
+            )
+    elapsed = _time.perf_counter() - t0
+    if bar is not None:
+        bar.close()
+    times = np.arange(n_samples) * sample_dt
+    v_last = (s - 0.5 * a) / dt
+    return WavePropagation(
+        supercell=sc,
+        excitation=excitation,
+        time=times,
+        sample_dt=sample_dt,
+        dt=dt,
+        substeps=substeps,
+        omega_max=omega_max,
+        displacement=rec_q[:, :, :3],
+        rotation=rec_q[:, :, 3:],
+        velocity=rec_v[:, :, :3],
+        angular_velocity=rec_v[:, :, 3:],
+        energy=EnergyHistory(times, kin, pot, kin + pot, shadow),
+        nonlinear=hertz is not None,
+        final_displacement=q.copy(),
+        final_velocity=v_last,
+        elapsed=elapsed,
+    )
