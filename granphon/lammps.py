@@ -502,7 +502,7 @@ def write_lammps(
         "atom_style sphere",
         "atom_modify map array",
         "boundary p p p",
-        "newton off",
+        "newton on",
         "comm_modify vel yes",
         "read_data ${dir}/" + _DATA,
         "pair_style granular",
@@ -708,21 +708,27 @@ def run_lammps(
     start = time.perf_counter()
     if in_process:
         lammps = _import_lammps()
-        args = ["-log", str(directory / _LOG), "-screen", "none", "-nocite",
-                "-var", "dir", str(directory.resolve())]
+        # relative paths (the input's ${dir} defaults to ".") resolve against the job's
+        # directory: LAMMPS cannot take a path with blanks through a variable
+        args = ["-log", _LOG, "-screen", "none", "-nocite"]
+        cwd = os.getcwd()
+        os.chdir(directory)
         try:
-            lmp = lammps.lammps(cmdargs=args)
-        except Exception as exc:
-            raise GranphonError(f"LAMMPS could not start: {exc}; reinstall with "
-                                f"{INSTALL_HINT}") from exc
-        try:
-            lmp.file(str(directory / _INPUT))
-        except Exception as exc:
-            raise GranphonError(
-                f"LAMMPS stopped with an error: {exc} (see {directory / _LOG})"
-            ) from exc
+            try:
+                lmp = lammps.lammps(cmdargs=args)
+            except Exception as exc:
+                raise GranphonError(f"LAMMPS could not start: {exc}; reinstall with "
+                                    f"{INSTALL_HINT}") from exc
+            try:
+                lmp.file(_INPUT)
+            except Exception as exc:
+                raise GranphonError(
+                    f"LAMMPS stopped with an error: {exc} (see {directory / _LOG})"
+                ) from exc
+            finally:
+                lmp.close()
         finally:
-            lmp.close()
+            os.chdir(cwd)
     else:
         binary = _lammps_package_dir() / "lmp"
         if not binary.exists():
