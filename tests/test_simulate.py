@@ -339,11 +339,25 @@ def test_small_amplitude_hertz_run_has_the_linear_ridges():
     assert nl.energy.drift("total") < (nl.omega_max * nl.dt) ** 2 / 4
 
 
-def test_large_amplitude_hertz_kick_stiffens_the_L_ridge():
-    # a kick whose displacement reaches the static overlap: compression (Hertz F ~ d^1.5)
-    # raises the effective stiffness, the ridge moves up
+def _off_branch_power(res):
+    """Fraction of the v_l map's power farther than 3 bins from every linear branch."""
+    k, w, mag = res.dispersion("v_l")
+    _, branches = res.branches(k)
+    dist = np.min(np.abs(w[:, None, None] - branches[None]), axis=2)
+    power = mag**2
+    return power[dist > 3 * (w[1] - w[0])].sum() / power.sum()
+
+
+def test_large_amplitude_hertz_kick_opens_contacts_and_leaves_the_linear_branches():
+    # the paper's static overlap is delta_0 = 14.6 nm; a 3 cm/s kick changes overlaps by
+    # about 3 delta_0: contacts open (no tension in Hertz's law), power leaks off the
+    # linear branches; a 1 mm/s kick (0.1 delta_0) stays on them
     crystal = gp.GranularCrystal(gp.fcc(A, RHO), gp.paper_glass())
-    kw = dict(n_layers=32, cross_section=(2, 2), n_samples=256)
-    lin = wave_propagation(crystal, "L", amplitude=1e-3, **kw).ridges().peak
-    big = wave_propagation(crystal, "L", amplitude=1e-3, nonlinear=True, **kw).ridges().peak
-    assert np.nanmax(np.abs(big - lin)) > 0
+    delta0 = gp.paper_glass().overlap(A)
+    kw = dict(n_layers=32, cross_section=(2, 2), n_samples=512, nonlinear=True)
+    small = wave_propagation(crystal, "L", amplitude=1e-3, **kw)
+    large = wave_propagation(crystal, "L", amplitude=3e-2, **kw)
+    opening = np.abs(np.diff(large.displacement[:, :, 0], axis=1)).max() / np.sqrt(2)
+    assert opening > delta0
+    assert _off_branch_power(small) < 1e-3
+    assert _off_branch_power(large) > 0.02
