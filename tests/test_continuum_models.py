@@ -230,3 +230,9 @@ def test_zero_length_direction_raises():
 def test_model_of_a_non_crystal_raises():
     with pytest.raises(gp.GranphonError):
         Cosserat("fcc")
+
+
+def test_long_wavelength_needs_optical_rotations():
+    frictionless = gp.GranularCrystal(gp.fcc(A, RHO_B), gp.LinearContact(KN, 0.0))
+    with pytest.raises(gp.GranphonError, match="k_s > 0"):
+        long_wavelength(frictionless, (1, 0, 0))

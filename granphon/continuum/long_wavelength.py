@@ -244,6 +244,15 @@ def long_wavelength(crystal, direction, models=DEFAULT_MODELS, ka_max: float = 0
             "the crystal has no contacts, so its continuum limit is undefined: build a "
             "GranularCrystal whose beads touch"
         )
+    from .models import Cosserat
+
+    spin0 = Cosserat(crystal).omega(np.zeros(3), warn=False)[3:]
+    if not np.min(spin0) > 1e-6 * np.max(np.abs(spin0)) or np.max(spin0) <= 0:
+        raise GranphonError(
+            "the rotational branches are not optical (omega(k=0) of the particle spin is "
+            f"{np.min(spin0):.3g} rad/s): free rotations need a sliding stiffness k_s > 0 "
+            "for a long-wavelength comparison of optical branches"
+        )
     a = float(np.mean(crystal.diameter))
     ka = ka_max * np.linspace(0.25, 1.0, int(npoints))
     q = ka / a
