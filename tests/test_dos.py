@@ -104,3 +104,37 @@ def test_bad_dos_input_names_the_fix(fcc, kwargs, match):
     args = {"mesh": 3, **kwargs}
     with pytest.raises(GranphonError, match=match):
         density_of_states(fcc, **args)
+
+
+def test_dos_plot_keeps_six_modes_under_the_curve_in_khz(fcc):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from granphon.plotting.dos import plot_dos
+
+    dos = density_of_states(fcc, mesh=6)
+    fig, ax = plt.subplots()
+    plot_dos(dos, ax, unit="kHz")
+    total = ax.get_lines()[0]
+    assert np.trapezoid(total.get_ydata(), total.get_xdata()) == pytest.approx(6, rel=1e-9)
+    assert "kHz" in ax.get_xlabel() and "per kHz" in ax.get_ylabel()
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+        "total", "translational", "rotational"]
+    with pytest.raises(GranphonError, match="omega_ref"):
+        plot_dos(dos, ax, unit="normalized")
+    plt.close(fig)
+
+
+def test_dos_command_writes_figure_and_data_and_refuses_to_overwrite(tmp_path, capsys):
+    from granphon.cli import main
+
+    out, data = tmp_path / "dos.png", tmp_path / "dos.csv"
+    assert main(["dos", "fcc", "--mesh", "6", "--out", str(out), "--data", str(data)]) == 0
+    assert out.stat().st_size > 1000
+    table = np.loadtxt(data, delimiter=",", skiprows=1)
+    assert np.trapezoid(table[:, 2], table[:, 1]) == pytest.approx(6, rel=1e-9)
+    assert main(["dos", "fcc", "--mesh", "6", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert main(["dos", "fcc", "--out", str(tmp_path / "no" / "dos.png")]) == 2

@@ -166,3 +166,28 @@ def test_bad_slowness_plane_names_the_fix(fcc, plane):
 def test_zero_direction_is_refused(fcc):
     with pytest.raises(GranphonError, match="non-zero"):
         sound_speeds(fcc, [0.0, 0.0, 0.0])
+
+
+@pytest.mark.parametrize("kind", ["slowness", "wave", "speed"])
+def test_slowness_plot_draws_three_acoustic_branches_with_units(fcc, kind):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from granphon.plotting.dos import plot_slowness
+
+    s = slowness_surface(fcc, "yz", npoints=37)
+    fig, ax = plt.subplots()
+    plot_slowness(s, ax, kind)
+    lines = ax.get_lines()[:3]
+    radius = [np.hypot(line.get_xdata(), line.get_ydata()) for line in lines]
+    if kind == "slowness":  # ms/m
+        np.testing.assert_allclose(radius, 1e3 / s.phase_speed.T, rtol=1e-12)
+        assert "ms/m" in ax.get_xlabel()
+    elif kind == "speed":
+        np.testing.assert_allclose(radius, s.phase_speed.T, rtol=1e-12)
+        assert "m/s" in ax.get_xlabel()
+    plt.close(fig)
+    with pytest.raises(GranphonError, match="kind"):
+        plot_slowness(s, kind="ray")

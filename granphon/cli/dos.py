@@ -1,0 +1,106 @@
+"""``granphon dos``: density of states (translational / rotational) and acoustic slowness."""
+
+from __future__ import annotations
+
+__all__ = ["Command"]
+
+
+class Command:
+    name = "dos"
+    help = "density of states on a k-mesh, split into translations and rotations"
+    description = (
+        "Density of states of a bead packing on a Gamma-centred k-mesh (reduced by the "
+        "packing's symmetry), with its translational and rotational parts; optionally the "
+        "long-wavelength slowness curves / wave surface of the acoustic branches in a plane. "
+        "Default: the paper's FCC crystal of 2 mm glass beads."
+    )
+
+    @staticmethod
+    def add_arguments(parser) -> None:
+        from granphon.cli.common import add_crystal_arguments
+
+        add_crystal_arguments(parser)
+        p = parser.add_argument_group("mesh and output")
+        p.add_argument("--mesh", type=int, nargs="+", default=[20],
+                       help="k-points along each reciprocal vector (one or three integers)")
+        p.add_argument("--sigma", type=float, default=None,
+                       help="Gaussian width in Hz (default: 1/100 of the highest frequency)")
+        p.add_argument("--method", default="gaussian", choices=["gaussian", "histogram"],
+                       help="broadening of the sampled modes")
+        p.add_argument("--points", type=int, default=1000, help="frequency grid points")
+        p.add_argument("--unit", default="kHz", choices=["kHz", "Hz", "rad/s", "normalized"],
+                       help="frequency axis ('normalized': by the longitudinal cut-off along "
+                       "the lattice's default path)")
+        p.add_argument("--no-symmetry", action="store_true",
+                       help="diagonalise the full mesh instead of the irreducible points")
+        p.add_argument("--out", default="dos.png", help="figure file (.png, .pdf or .svg)")
+        p.add_argument("--data", default=None,
+                       help="also write the DOS as CSV (omega in rad/s, f in Hz, DOS per Hz)")
+        p.add_argument("--slowness", default=None,
+                       help="also plot the acoustic slowness curves and wave surface to this "
+                       "figure file")
+        p.add_argument("--plane", default="xy", choices=["xy", "xz", "yz"],
+                       help="plane of directions for --slowness")
+        p.add_argument("--force", action="store_true", dest="overwrite",
+                       help="overwrite existing output files")
+
+    @staticmethod
+    def run(args) -> int:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+
+        from granphon.cli.common import check_output, crystal_from_args, save_figure
+        from granphon.dos import density_of_states
+        from granphon.errors import GranphonError
+        from granphon.plotting.dos import plot_dos, plot_slowness
+
+        check_output(args.out, args.overwrite, ("png", "pdf", "svg"))
+        if args.data:
+            check_output(args.data, args.overwrite, ("csv",))
+        if args.slowness:
+            check_output(args.slowness, args.overwrite, ("png", "pdf", "svg"))
+        if len(args.mesh) not in (1, 3):
+            raise GranphonError(f"--mesh takes one or three integers, got {args.mesh}")
+        mesh = args.mesh * 3 if len(args.mesh) == 1 else args.mesh
+        crystal = crystal_from_args(args)
+        sigma = None if args.sigma is None else 2 * np.pi * args.sigma
+        dos = density_of_states(crystal, mesh=mesh, sigma=sigma, method=args.method,
+                                npoints=args.points, symmetry=not args.no_symmetry)
+        omega_ref = None
+        if args.unit == "normalized":
+            from granphon.bands import DEFAULT_PATHS
+
+            path = DEFAULT_PATHS.get(str(args.lattice).lower(), "auto")
+            omega_ref = crystal.band_structure(path, 100).omega_ref
+        fig, ax = plt.subplots(figsize=(6.4, 4.0))
+        plot_dos(dos, ax, unit=args.unit, omega_ref=omega_ref)
+        c = crystal.contact
+        ax.set_title(
+            f"{args.lattice}: $k_n$ = {c.k_n:.4g} N/m, $k_s$ = {c.k_s:.4g} N/m, "
+            f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad "
+            f"({dos.n_irreducible} irreducible k)",
+            fontsize="small",
+        )
+        save_figure(fig, args.out)
+        print(f"wrote {args.out}  (integral {dos.integral():.6f} = 6 x {crystal.n_beads} "
+              "modes per cell)")
+        if args.data:
+            table = np.column_stack([dos.omega, dos.frequency, dos.per_hz("total"),
+                                     dos.per_hz("translational"), dos.per_hz("rotational")])
+            np.savetxt(args.data, table, delimiter=",", comments="",
+                       header="omega_rad_per_s,f_Hz,dos_per_Hz,translational_per_Hz,"
+                       "rotational_per_Hz")
+            print(f"wrote {args.data}")
+        if args.slowness:
+            from granphon.velocity import slowness_surface
+
+            surface = slowness_surface(crystal, plane=args.plane)
+            fig, axs = plt.subplots(1, 2, figsize=(10.4, 5.4))
+            plot_slowness(surface, axs[0], "slowness")
+            plot_slowness(surface, axs[1], "wave")
+            save_figure(fig, args.slowness)
+            print(f"wrote {args.slowness}")
+        return 0
