@@ -236,3 +236,19 @@ def test_long_wavelength_needs_optical_rotations():
     frictionless = gp.GranularCrystal(gp.fcc(A, RHO_B), gp.LinearContact(KN, 0.0))
     with pytest.raises(gp.GranphonError, match="k_s > 0"):
         long_wavelength(frictionless, (1, 0, 0))
+
+
+def test_hcp_deviation_is_the_relaxation_of_the_two_sublattices():
+    """Freeze the relative motion of HCP's two beads (project D(k) on in-phase motion,
+    Q_1 = Q_2): the discrete acoustic speeds and rotational curvatures then equal the
+    continuum ones; the full lattice's are lower (internal relaxation)."""
+    cr = CRYSTALS["hcp"]
+    q = np.array([0.001, 0.002, 0.004]) / A  # small enough that gamma (qa)^2 < 1e-6
+    k = q[:, None] * np.array([1.0, 0.0, 0.0])
+    proj = np.vstack([np.eye(6), np.eye(6)]) / np.sqrt(2)
+    D = np.einsum("ia,kij,jb->kab", proj, cr.dynamical_matrix(k), proj)
+    frozen = np.sqrt(np.abs(np.linalg.eigvalsh(D)))
+    enhanced = EnhancedMicropolar(cr).omega(k)
+    np.testing.assert_allclose(frozen, enhanced, rtol=1e-6)
+    full = cr.omega(k)[:, :3]
+    assert np.max(enhanced[:, :3] / full - 1) > 5e-5

@@ -214,14 +214,18 @@ def tensors(crystal) -> ConstitutiveTensors:
     KD = np.einsum("ejk,el->ejkl", K, D)
     Ke = np.einsum("ejk,klm,el->ejm", K, eps, D)
     Ge = np.einsum("ejk,knm->ejnm", G, eps)
-    onehot = np.zeros((len(c), nb))
-    onehot[np.arange(len(c)), c.i] = 1.0
-    per_bead["D"] = np.einsum("eb,ejkl,em,ei->bijklm", onehot, KD, D, D) / (2 * V)
-    per_bead["N"] = np.einsum("eb,ejm,ep,ei->bijmp", onehot, Ke, D, D) / (2 * V)
-    per_bead["R"] = np.einsum("eb,ejk,el,ep,ei->bijklp", onehot, G, D, D, D) / (2 * V)
-    per_bead["T"] = np.einsum("eb,ejnm,el,ep,ei->bijnmlp", onehot, Ge, D, D, D) / (4 * V)
-    per_bead["force"] = np.einsum("eb,ejkl->bjkl", onehot, KD)
-    per_bead["moment"] = np.einsum("eb,ejm->bjm", onehot, Ke)
+    per_contact = {
+        "D": np.einsum("ejkl,em,ei->eijklm", KD, D, D) / (2 * V),
+        "N": np.einsum("ejm,ep,ei->eijmp", Ke, D, D) / (2 * V),
+        "R": np.einsum("ejk,el,ep,ei->eijklp", G, D, D, D) / (2 * V),
+        "T": np.einsum("ejnm,el,ep,ei->eijnmlp", Ge, D, D, D) / (4 * V),
+        "force": KD,
+        "moment": Ke,
+    }
+    for name, arr in per_contact.items():
+        acc = np.zeros((nb,) + arr.shape[1:])
+        np.add.at(acc, c.i, arr)
+        per_bead[name] = acc
     a = float(np.mean(crystal.diameter))
     kmax = float(max(np.max(np.abs(c.k_n)), np.max(np.abs(c.k_s))))
     gmax = float(max(np.max(np.abs(c.g_b)), np.max(np.abs(c.g_t))))
