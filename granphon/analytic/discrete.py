@@ -134,7 +134,9 @@ class DiscreteFCC:
             )
         stiff = np.stack([c.k_n, c.k_s, c.g_b, c.g_t])
         if not np.allclose(stiff, stiff[:, :1], rtol=1e-12, atol=0):
-            raise GranphonError(f"the contacts have unequal stiffnesses: use one LinearContact; {fix}")
+            raise GranphonError(
+                f"the contacts have unequal stiffnesses: use one LinearContact; {fix}"
+            )
         a = float(crystal.diameter[0])
         mass = float(crystal.mass[0])
         if not np.isclose(crystal.inertia[0], mass * a**2 / 10, rtol=1e-12):
