@@ -252,3 +252,19 @@ def test_hcp_deviation_is_the_relaxation_of_the_two_sublattices():
     np.testing.assert_allclose(frozen, enhanced, rtol=1e-6)
     full = cr.omega(k)[:, :3]
     assert np.max(enhanced[:, :3] / full - 1) > 5e-5
+
+
+def test_dispersion_rotates_with_the_packing():
+    from scipy.spatial.transform import Rotation
+
+    R = Rotation.random(random_state=9).as_matrix()
+    atoms = gp.fcc(A, RHO_B)
+    rot = atoms.copy()
+    rot.set_cell(atoms.cell[:] @ R.T, scale_atoms=True)
+    law = gp.LinearContact(KN, KS, KN * A**2 / 10, KS * A**2 / 10)
+    k = random_directions(4, seed=1) * (1.3 / A)
+    for name in MODELS:
+        w0 = model(name, gp.GranularCrystal(atoms, law)).omega(k, warn=False)
+        w1 = model(name, gp.GranularCrystal(rot, law)).omega(k @ R.T, warn=False)
+        np.testing.assert_allclose(w1, w0, rtol=1e-9, atol=1e-9 * np.abs(w0).max(),
+                                   err_msg=name)

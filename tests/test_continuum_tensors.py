@@ -131,3 +131,22 @@ def test_crystal_without_contacts_raises():
     empty = types.SimpleNamespace(contacts=[])
     with pytest.raises(gp.GranphonError, match="no contacts"):
         tensors(empty)
+
+
+def test_tensors_rotate_with_the_packing():
+    from scipy.spatial.transform import Rotation
+
+    R = Rotation.random(random_state=4).as_matrix()
+    atoms = gp.bcc(A, 2000.0)
+    rot = atoms.copy()
+    rot.set_cell(atoms.cell[:] @ R.T, scale_atoms=True)
+    law = gp.LinearContact(KN, KS, GB, GT)
+    t0 = tensors(gp.GranularCrystal(atoms, law))
+    t1 = tensors(gp.GranularCrystal(rot, law))
+    for name, idx in (("C", "abcd,ia,jb,kc,ld->ijkl"), ("M", "abc,ia,jb,kc->ijk"),
+                      ("Q", "abcd,ia,jb,kc,ld->ijkl"), ("S", "abcde,ia,jb,kc,ld,me->ijklm"),
+                      ("P", "abcde,ia,jb,kc,ld,me->ijklm")):
+        # M, S, P carry one eps: a proper rotation (det +1) keeps them tensors
+        rotated = np.einsum(idx, getattr(t0, name), *([R] * (len(idx.split(",")) - 1)))
+        np.testing.assert_allclose(getattr(t1, name), rotated,
+                                   atol=1e-10 * np.abs(getattr(t0, name)).max(), err_msg=name)

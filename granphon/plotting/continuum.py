@@ -114,7 +114,7 @@ def overlay_long_wave(ax, bs, crystal, names=("discrete",), unit: str = "normali
     The coefficients come from :func:`granphon.continuum.long_wavelength` along each
     segment's direction.  ``names`` are "discrete" and/or model names.
     """
-    from ..continuum import long_wavelength
+    from ..continuum import MODELS, long_wavelength
 
     frequency_axis = _frequency_axis()
     ref = getattr(bs, "omega_ref", None) if omega_ref is None else omega_ref
@@ -150,7 +150,8 @@ def overlay_long_wave(ax, bs, crystal, names=("discrete",), unit: str = "normali
                 y, _ = frequency_axis(long_wave_curves(lw, kn[sel], name), unit, ref)
                 style = dict(default.get(name, {"color": "k", "ls": "--"}))
                 style.update((styles or {}).get(name, {}))
-                lab = f"{name} long-wave approx." if name not in labelled else None
+                title = "discrete" if name == "discrete" else MODELS[name].title
+                lab = f"{title} long-wave approx." if name not in labelled else None
                 for b in range(y.shape[1]):
                     ax.plot(x[sel], y[:, b], **style, label=lab if b == 0 else None)
                 labelled.add(name)
