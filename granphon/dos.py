@@ -184,23 +184,53 @@ def irreducible_mesh(crystal, mesh, symprec: float = 1e-5):
     return frac @ crystal.reciprocal_cell, weights
 
 
+#: Gaussians are summed within this many widths of their centre (e^-40.5 beyond).
+GAUSSIAN_WINDOW = 9.0
+
+
 def _broaden(omega_grid, freqs, weights, method, sigma):
-    """Sum of normalised line shapes at ``freqs`` (P,) with ``weights`` (P,) on the grid."""
+    """Sum of normalised line shapes at ``freqs`` (P,) with ``weights`` (P,) or (C, P)
+    (several weightings at once) on ``omega_grid`` -> (M,) or (C, M)."""
+    weights = np.asarray(weights, float)
+    single = weights.ndim == 1
+    weights = np.atleast_2d(weights)
+    M = len(omega_grid)
     if method == "histogram":
         h = omega_grid[1] - omega_grid[0]
         edges = np.concatenate([omega_grid - h / 2, [omega_grid[-1] + h / 2]])
-        counts, _ = np.histogram(freqs, bins=edges, weights=weights)
-        return counts / h
-    out = np.zeros_like(omega_grid)
+        idx = np.searchsorted(edges, freqs, side="right") - 1
+        ok = (idx >= 0) & (idx < M)
+        out = np.stack([np.bincount(idx[ok], w[ok], minlength=M) for w in weights]) / h
+        return out[0] if single else out
     norm = 1.0 / (sigma * np.sqrt(2 * np.pi))
-    step = max(1, 2_000_000 // len(omega_grid))
-    for s in range(0, len(freqs), step):
-        f = freqs[s : s + step, None]
-        w = weights[s : s + step, None]
-        g = np.exp(-0.5 * ((omega_grid - f) / sigma) ** 2)
-        g += np.exp(-0.5 * ((omega_grid + f) / sigma) ** 2)  # reflection at omega = 0
-        out += (w * g).sum(axis=0) * norm
-    return out
+    # reflection at omega = 0: a mirror line at -f for every f within the window of 0
+    near = freqs < GAUSSIAN_WINDOW * sigma
+    freqs = np.concatenate([freqs, -freqs[near]])
+    weights = np.concatenate([weights, weights[:, near]], axis=1)
+    h = omega_grid[1] - omega_grid[0] if M > 1 else 0.0
+    uniform = M > 2 and np.allclose(np.diff(omega_grid), h, rtol=1e-9, atol=0)
+    out = np.zeros((len(weights), M))
+    if uniform and GAUSSIAN_WINDOW * sigma < 0.5 * (omega_grid[-1] - omega_grid[0]):
+        # each line touches only the grid points within the window: O(P * window)
+        half = int(np.ceil(GAUSSIAN_WINDOW * sigma / h))
+        offsets = np.arange(-half, half + 1)
+        step = max(1, 4_000_000 // len(offsets))
+        for s in range(0, len(freqs), step):
+            f = freqs[s : s + step]
+            centre = np.rint((f - omega_grid[0]) / h).astype(int)
+            idx = centre[:, None] + offsets[None, :]
+            ok = (idx >= 0) & (idx < M)
+            idx_c = np.clip(idx, 0, M - 1)
+            g = np.exp(-0.5 * ((omega_grid[idx_c] - f[:, None]) / sigma) ** 2) * ok
+            for c, w in enumerate(weights[:, s : s + step]):
+                out[c] += np.bincount(idx_c.ravel(), (g * w[:, None]).ravel(), minlength=M)
+    else:
+        step = max(1, 2_000_000 // max(M, 1))
+        for s in range(0, len(freqs), step):
+            g = np.exp(-0.5 * ((omega_grid[None, :] - freqs[s : s + step, None]) / sigma) ** 2)
+            out += weights[:, s : s + step] @ g
+    out *= norm
+    return out[0] if single else out
 
 
 def density_of_states(
@@ -289,8 +319,7 @@ def density_of_states(
     w = np.repeat(weights / n_k, nb)
     f = freqs.ravel()
     t = trans.ravel()
-    g_t = _broaden(grid, f, w * t, method, sigma)
-    g_r = _broaden(grid, f, w * (1 - t), method, sigma)
+    g_t, g_r = _broaden(grid, f, np.stack([w * t, w * (1 - t)]), method, sigma)
     return DensityOfStates(
         omega=grid,
         total=g_t + g_r,
