@@ -133,6 +133,40 @@ def test_rt_and_r_cutoffs_below_gamma_in_case_a_above_in_case_b():
             assert (np.max(nx[name]) < w_gamma) == below, (case, name)
 
 
+def test_rolling_resistance_leaves_L_and_gamma_rotations_unchanged():
+    """Sec. III: L of the rolling/twisting case "identical to eqdispnormal"; and
+    eqcutoffkzerocoh does not depend on g_b, g_t."""
+    kx = gamma_x(21)[1:]
+    base = numerical_branches(granphon.paper_crystal(), kx)
+    for g in (CASES["rolling_a"], CASES["rolling_b"]):
+        c = granphon.paper_crystal(*g)
+        np.testing.assert_allclose(numerical_branches(c, kx)["L"], base["L"], rtol=1e-12)
+        w0 = granphon.paper_crystal().omega(np.zeros(3))
+        close(c.omega(np.zeros(3)), w0, w0.max())
+
+
+def test_r_mode_is_almost_flat_in_rolling_case_a():
+    """Caption of figSimCoh: "the R mode is very slowly propagating (almost flat)"."""
+    kx = gamma_x(41)[1:]
+    spread = {}
+    for case in ("frictional", "rolling_a"):
+        w = numerical_branches(granphon.paper_crystal(*CASES[case]), kx)["R"]
+        spread[case] = (w.max() - w.min()) / w.max()
+    assert spread["rolling_a"] < 0.05 < 0.25 < spread["frictional"]
+
+
+def test_frictional_normalised_dispersion_depends_only_on_shear_ratio():
+    """Sec. III: omega / omega_L^c versus kappa depends only on Delta_K = k_s / k_n."""
+    kappa = np.linspace(0.05, np.pi / 2, 12)
+    curves = []
+    for a, rho, k_n in ((A, RHO, KN), (5e-3, 7800.0, 3e6)):
+        c = GranularCrystal(fcc(a, rho), LinearContact(k_n, 0.8 * k_n))
+        kx = kappa * 2 * np.sqrt(2) / a
+        w = c.omega(np.stack([kx, 0 * kx, 0 * kx], 1))
+        curves.append(w / w.max())
+    np.testing.assert_allclose(curves[0], curves[1], rtol=1e-9)
+
+
 # --- long wavelength: coefficients fitted from the numerics --------------------------------
 def _fit(kx, omega, powers):
     coef, *_ = np.linalg.lstsq(kx[:, None] ** np.array(powers)[None, :], omega, rcond=None)
