@@ -8,3 +8,7 @@ Only forms checked against :meth:`GranularCrystal.omega` (or the continuum
 solvers) live here; printed typos and their corrections are recorded in
 ``docs/paper-notes.md``.
 """
+
+from .discrete import DiscreteFCC, LongWave
+
+__all__ = ["DiscreteFCC", "LongWave"]
