@@ -12,9 +12,10 @@ granphon's own simulation (:func:`granphon.simulate.dispersion_map`).
 Install the optional extra with ``pip install "granphon[lammps]"`` (the PyPI
 ``lammps`` wheel with the GRANULAR package, plus ``mpich``).  See docs/lammps.md.
 
-The contact-law mapping (verified against the LAMMPS 2025-07-22 sources of
-``granular_model.cpp`` and the rolling/twisting/tangential sub-models, and by the
-tests in tests/test_lammps.py)::
+The contact-law mapping (derived from LAMMPS's ``granular_model.cpp`` and its
+hooke / linear_history / sds sub-models, checked by re-implementing their kinematics
+against :func:`granphon.crystal.contact_blocks` and by LAMMPS 2025-07-22 runs whose
+ridges lie on granphon's branches; tests/test_lammps.py, docs/lammps.md)::
 
     granphon                         LAMMPS pair_coeff (pair_style granular)
     k_n (N/m)                        hooke  k_n  eta_n=0
@@ -47,6 +48,7 @@ __all__ = [
     "INSTALL_HINT",
     "DEFAULT_PRECOMPRESSION",
     "NO_SLIP_FRICTION",
+    "COMPONENTS",
     "GranularCoefficients",
     "LammpsJob",
     "LayerSamples",
@@ -297,7 +299,7 @@ class LammpsJob:
         Folder holding ``in.granphon``, ``data.granphon`` and, after the run,
         ``samples.granphon`` and ``log.granphon``.
     n_beads, n_layers : int
-        Beads of the supercell and layers along x.
+        Beads of the supercell and layers along the propagation axis.
     layer_spacing : float
         Layer spacing of the pre-compressed packing, m.
     timestep : float
@@ -311,6 +313,10 @@ class LammpsJob:
         Kicked component of layer 0 (one of ``vx vy vz wx wy wz``).
     amplitude : float
         Initial velocity (m/s) or angular velocity (rad/s) of layer 0.
+    axis : int
+        Propagation axis (0, 1, 2 for x, y, z), normal to the layers.
+    coefficients : tuple of GranularCoefficients
+        The ``pair_coeff`` data written (see :func:`granular_coefficients`).
     """
 
     directory: Path
@@ -786,7 +792,10 @@ class LayerSamples:
     elapsed : float
         Wall time of the LAMMPS run, s (NaN when only read from files).
     neighbor_builds : int
-        Neighbour-list rebuilds during the run (from the log; -1 if unknown).
+        Neighbour-list rebuilds during the run (from the log; -1 if unknown).  0 means
+        the contacts never changed: a linear run.
+    ranks : int
+        MPI ranks of the run (1 when only read from files).
     """
 
     time: np.ndarray

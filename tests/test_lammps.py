@@ -3,7 +3,7 @@ on granphon's branches.
 
 The mapping tests need no LAMMPS: they re-implement the small-motion kinematics of
 LAMMPS's ``pair_style granular`` sub-models (hooke, linear_history, sds rolling, sds
-twisting; from granular_model.cpp of LAMMPS 2025-07-22) and compare its forces and
+twisting; from LAMMPS's granular_model.cpp and sub-model sources) and compare its forces and
 torques with granphon's contact blocks.  The run tests are skipped when the
 ``granphon[lammps]`` extra is not installed.
 """
