@@ -595,9 +595,7 @@ def _box_geometry(crystal: GranularCrystal, n_layers, cross_section, axis: int,
     lengths = np.linalg.norm(cell, axis=1)
     dominant = np.argmax(np.abs(cell), axis=1)
     aligned = np.abs(cell[np.arange(3), dominant]) > lengths * (1 - 1e-12)
-    if not np.all(aligned) or sorted(dominant) != [0, 1, 2] or np.any(
-        cell[np.arange(3), dominant] < 0
-    ):
+    if not np.all(aligned) or sorted(dominant) != [0, 1, 2]:
         raise GranphonError(
             f"the layered supercell along {'xyz'[axis]} is not an orthogonal box along x, y, z "
             f"(cell rows {np.round(cell / lengths[:, None], 6).tolist()}): LAMMPS bins the "
@@ -605,7 +603,7 @@ def _box_geometry(crystal: GranularCrystal, n_layers, cross_section, axis: int,
             "along x, y and z"
         )
     box = np.empty(3)
-    box[dominant] = lengths
+    box[dominant] = lengths  # a row along -x spans the same periodic box as one along +x
     atoms = sc.to_atoms()
     _check_contacts_close(crystal, precompression)
     shrink = 1.0 - precompression

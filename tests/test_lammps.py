@@ -235,32 +235,35 @@ def test_reading_a_directory_without_a_run_names_the_fix(tmp_path):
 # LAMMPS runs: ridges on granphon's branches
 # --------------------------------------------------------------------------------------
 CASES = {
-    # name: (rolling resistance, kicked component = analysed component)
-    "frictional-T": (False, "vy"),
-    "frictional-L": (False, "vx"),
-    "rolling-T": (True, "vy"),
-    "rolling-R": (True, "wx"),
+    # name: (rolling resistance, kicked component = analysed component, axis)
+    "frictional-T": (False, "vy", "x"),
+    "frictional-L": (False, "vx", "x"),
+    "rolling-T": (True, "vy", "x"),
+    "rolling-R": (True, "wx", "x"),
+    # along z (an in-plane nearest-neighbour direction of the paper's orientation)
+    "rolling-T-along-z": (True, "vx", "z"),
 }
 _RUNS: dict = {}
 
 
 def lammps_run(name, tmp_path_factory):
     if name not in _RUNS:
-        rolling, comp = CASES[name]
+        rolling, comp, axis = CASES[name]
         crystal = paper(rolling)
         directory = tmp_path_factory.mktemp(name)
         job = lammps.write_lammps(crystal, directory, n_layers=64, cross_section=(2, 2),
-                                  n_samples=512, sample_every=10, excitation=comp)
+                                  n_samples=512, sample_every=10, excitation=comp,
+                                  direction=axis)
         _RUNS[name] = (crystal, job, lammps.run_lammps(job))
     return _RUNS[name]
 
 
 def branches(crystal, job, k):
     """granphon's frequencies (rad/s) and weights of the kicked component at wave
-    numbers k (rad/m) along x.  The LAMMPS layer spacing is pre-compressed by
-    (1 - eps): the same stiffnesses on the shorter lattice give omega(k (1 - eps))."""
+    numbers k (rad/m) along the job's axis.  The LAMMPS layer spacing is pre-compressed
+    by (1 - eps): the same stiffnesses on the shorter lattice give omega(k (1 - eps))."""
     kv = np.zeros((len(k), 3))
-    kv[:, 0] = k * (1 - job.precompression)
+    kv[:, job.axis] = k * (1 - job.precompression)
     modes = crystal.modes(kv)
     i = lammps.COMPONENTS.index(job.excitation)
     weight = np.abs(modes.eigenvectors[:, i, :]) ** 2
