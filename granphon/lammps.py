@@ -588,7 +588,7 @@ def _box_geometry(crystal: GranularCrystal, n_layers, cross_section, axis: int,
     """Pre-compressed orthogonal box of the layered supercell, layer ``l`` centred at
     ``(l + 1/2) spacing`` along ``axis``; returns box lengths (3,), positions (N, 3),
     diameters, densities (N,) and the layer spacing (all SI)."""
-    from .simulate.supercell import layered_supercell
+    from .simulate import layered_supercell
 
     sc = layered_supercell(crystal, n_layers, cross_section, direction=np.eye(3)[axis])
     cell = np.asarray(sc.cell)
@@ -821,10 +821,7 @@ class LayerSamples:
         """2D FFT of one component with granphon's own analysis,
         :func:`granphon.simulate.dispersion_map`: returns ``(k, omega, magnitude)``
         (rad/m, rad/s, arbitrary)."""
-        try:
-            from .simulate import dispersion_map
-        except ImportError:  # the package namespace may not re-export it
-            from .simulate.spectral import dispersion_map
+        from .simulate import dispersion_map
 
         return dispersion_map(self.component(component), self.layer_spacing, self.sample_dt)
 

@@ -20,7 +20,7 @@ from ase import Atoms
 import granphon
 from granphon import GranphonError, LinearContact, lammps
 from granphon.crystal import GranularCrystal, contact_blocks
-from granphon.simulate.spectral import find_ridges
+from granphon.simulate import find_ridges
 
 A = 2e-3  # bead diameter of the paper's crystal, m
 HAVE_LAMMPS = lammps.lammps_available()
