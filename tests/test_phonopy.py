@@ -22,6 +22,7 @@ from granphon.io.phonopy import (
     pseudo_atoms,
     q_to_k,
     read_band_yaml,
+    supercell_force_constants,
     to_phonopy,
     write_band_yaml,
 )
@@ -95,6 +96,37 @@ def test_automatic_supercell_is_exact_and_larger_one_agrees(fcc, fcc_ph):
     big.run_qpoints(q)
     fcc_ph.run_qpoints(q)
     np.testing.assert_allclose(big.qpoints.frequencies, fcc_ph.qpoints.frequencies, rtol=1e-12)
+
+
+def test_full_and_compact_force_constants_agree_on_a_two_bead_cell():
+    crystal = GranularCrystal(granphon.fcc(A).repeat((2, 1, 1)),
+                              granphon.paper_glass(1e-4, 1e-4).linearize(A))
+    ph = to_phonopy(crystal)
+    full = supercell_force_constants(crystal, ph.supercell, compact=False)
+    np.testing.assert_array_equal(full[ph.primitive.p2s_map], ph.force_constants)
+    k = random_k(6, seed=5)
+    ph.force_constants = full
+    ph.run_qpoints(k_to_q(ph, k))
+    w = crystal.omega(k) / (2 * np.pi)
+    assert np.max(np.abs(ph.qpoints.frequencies - w)) / np.max(w) < 1e-12
+
+
+def test_rigid_translation_is_free_but_uniform_rotation_is_not(fcc, fcc_ph):
+    """The translational sum rule phonopy's symmetrisation imposes on every atom holds
+    for the U pseudo-atoms only: a uniform rotation of all beads shears every contact
+    (k_s > 0), so the W columns do not sum to zero -- symmetrising would be wrong."""
+    fc = fcc_ph.force_constants  # compact (2, 2 N_s, 3, 3)
+    sym = np.array(fcc_ph.supercell.symbols)
+    on_u, on_w = sym == "U", sym == "W"
+    scale = np.abs(fc).max()
+    translate = fc[:, on_u].sum(axis=1)  # force and torque of a rigid translation
+    rotate = fc[:, on_w].sum(axis=1)  # of a uniform rotation
+    assert np.max(np.abs(translate)) < 1e-12 * scale
+    # all beads rotated by w: each contact slips by delta = a n x w, the torque is
+    # (a/2) n x K delta = -(a^2/2) k_s (1 - n n) w, and sum_12 (1 - n n) = 8: 4 k_s a^2
+    np.testing.assert_allclose(rotate[1], 4 * fcc.contact.k_s * A**2 * np.eye(3),
+                               rtol=1e-12, atol=1e-12 * scale)
+    np.testing.assert_allclose(rotate[0], 0.0, atol=1e-12 * scale)  # centrosymmetric
 
 
 def test_too_small_supercell_is_refused(fcc):
@@ -256,6 +288,18 @@ def test_band_yaml_matches_phonopy_own_band_yaml(bands, fcc, fcc_ph, tmp_path):
     np.testing.assert_allclose(np.sort(d["frequency"], 1), p["frequency"], rtol=1e-9, atol=1e-2)
     # phonopy's distance (1/m without 2 pi) restarts nothing at the jump, like ASE's
     np.testing.assert_allclose(d["distance"], p["distance"], rtol=1e-6, atol=1e-6)
+
+
+def test_band_yaml_segments_share_their_special_points(fcc, tmp_path):
+    bs = fcc.band_structure("GXW", 30)
+    out = tmp_path / "gxw.yaml"
+    write_band_yaml(bs, out)
+    d = read_band_yaml(out)
+    assert d["labels"] == [["G", "X"], ["X", "W"]]
+    assert d["segment_nqpoint"].sum() == 31  # X written at the end of one and start of next
+    n0 = d["segment_nqpoint"][0]
+    np.testing.assert_allclose(d["qpoints"][n0 - 1], d["qpoints"][n0])
+    np.testing.assert_allclose(d["distance"][-1], bs.distance[-1] / (2 * np.pi), rtol=1e-9)
 
 
 def test_band_yaml_does_not_overwrite_or_write_into_missing_directory(bands, tmp_path):

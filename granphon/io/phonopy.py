@@ -194,19 +194,23 @@ def _supercell_matrix(supercell) -> np.ndarray:
     return S
 
 
-def supercell_force_constants(crystal, supercell) -> np.ndarray:
-    """Full force constants ``(2 N_s, 2 N_s, 3, 3)`` of a phonopy supercell.
+def supercell_force_constants(crystal, supercell, compact: bool = True) -> np.ndarray:
+    """Force constants of a phonopy supercell, from the crystal's contact blocks.
 
     Parameters
     ----------
     crystal : GranularCrystal
     supercell : phonopy Supercell
-        ``ph.supercell`` of a phonopy object built from :func:`pseudo_atoms`
-        (translation pseudo-atoms have even unit-cell index, rotations odd).
+        ``ph.supercell`` of a phonopy object built from :func:`pseudo_atoms` with the
+        crystal's cell as primitive cell (translation pseudo-atoms have even unit-cell
+        index, rotations odd).
+    compact : bool
+        phonopy's compact form ``(2 n, 2 N_s, 3, 3)`` (rows: the pseudo-atoms of the
+        primitive cell), or the full ``(2 N_s, 2 N_s, 3, 3)``.
 
     Returns
     -------
-    ndarray (2 N_s, 2 N_s, 3, 3)
+    ndarray
         ``fc[s, t, a, b]`` = d^2 E / d q_s^a d q_t^b in SI (N/m, N, N m/rad); the force
         on pseudo-atom ``s`` is ``-sum_t fc[s, t] q_t``.
     """
@@ -220,8 +224,8 @@ def supercell_force_constants(crystal, supercell) -> np.ndarray:
     sc_frac_unit = supercell.positions @ np.linalg.inv(cell)  # in unit-cell coordinates
     bead = unit_index // 2
     R = np.round(sc_frac_unit - unit_frac[bead]).astype(int)  # cell translation of each
-    S = np.asarray(supercell.supercell_matrix)
-    S = np.round(S).astype(int) if S.ndim == 2 else np.diag(S).astype(int)
+    # supercell vectors (rows) in unit-cell coordinates
+    S = np.round(np.asarray(supercell.cell) @ np.linalg.inv(cell)).astype(int)
 
     def reduce(T):
         # integer translations modulo the supercell lattice S Z^3 (rows of S are the
@@ -232,6 +236,7 @@ def supercell_force_constants(crystal, supercell) -> np.ndarray:
 
     Rm = reduce(R)
     span = int(np.abs(S).sum()) + 1
+
     def key(u, T):
         T = T + span
         return ((u * (2 * span + 1) + T[:, 0]) * (2 * span + 1) + T[:, 1]) * (2 * span + 1) + T[
@@ -250,29 +255,37 @@ def supercell_force_constants(crystal, supercell) -> np.ndarray:
             raise GranphonError("internal error: a contact image is missing from the supercell")
         return order[pos]
 
-    trans = np.flatnonzero(unit_index % 2 == 0)  # translation pseudo-atoms of the supercell
-    b_img, R_img = bead[trans], R[trans]
     Ns = len(supercell)
-    fc = np.zeros((Ns, Ns, 3, 3))
+    if compact:  # rows: the primitive (= unit) cell's own pseudo-atoms
+        trans = u2s[0::2]
+        row = np.full(Ns, -1)
+        row[u2s] = np.arange(len(u2s))
+        fc = np.zeros((len(u2s), Ns, 3, 3))
+    else:  # every translation pseudo-atom of the supercell
+        trans = np.flatnonzero(unit_index % 2 == 0)
+        row = np.arange(Ns)
+        fc = np.zeros((Ns, Ns, 3, 3))
+    b_img, R_img = bead[trans], R[trans]
     # on-site blocks
-    T_i, W_i = trans, lookup(2 * b_img + 1, R_img)
+    T_c, W_c = trans, lookup(2 * b_img + 1, R_img)
+    T_i, W_i = row[T_c], row[W_c]
     H = crystal.onsite[b_img]
     for (rows, cols), (a, b) in (
-        ((T_i, T_i), (0, 0)),
-        ((T_i, W_i), (0, 1)),
-        ((W_i, T_i), (1, 0)),
-        ((W_i, W_i), (1, 1)),
+        ((T_i, T_c), (0, 0)),
+        ((T_i, W_c), (0, 1)),
+        ((W_i, T_c), (1, 0)),
+        ((W_i, W_c), (1, 1)),
     ):
         np.add.at(fc, (rows, cols), H[:, 3 * a : 3 * a + 3, 3 * b : 3 * b + 3])
     # contact blocks: every image of bead i_e couples to the image of j_e at R + shift_e
-    per_bead = [np.flatnonzero(b_img == b) for b in range(n)]
-    img_of_contact = np.concatenate([per_bead[i] for i in c.i])
-    edge = np.concatenate([np.full(len(per_bead[i]), e) for e, i in enumerate(c.i)])
+    images = np.argsort(b_img, kind="stable").reshape(n, -1)  # (bead, image) -> position
+    img_of_contact = images[c.i].ravel()
+    edge = np.repeat(np.arange(len(c.i)), images.shape[1])
     Ri = R_img[img_of_contact]
     Rj = Ri + c.shift[edge]
     j = c.j[edge]
-    T_i = trans[img_of_contact]
-    W_i = lookup(2 * b_img[img_of_contact] + 1, Ri)
+    T_i = row[trans[img_of_contact]]
+    W_i = row[lookup(2 * b_img[img_of_contact] + 1, Ri)]
     T_j = lookup(2 * j, Rj)
     W_j = lookup(2 * j + 1, Rj)
     H = crystal.offsite[edge]
@@ -430,7 +443,7 @@ def to_phonopy(crystal, supercell=None, log_level: int = 0):
     )
     ph.unit_conversion_factor = HZ_FACTOR
     ph._granphon_ready = True
-    fc = supercell_force_constants(crystal, ph.supercell)
+    fc = supercell_force_constants(crystal, ph.supercell, compact=True)
     _check_multiplicity(ph, fc, S)
     ph.force_constants = fc
     return ph
@@ -440,8 +453,7 @@ def _check_multiplicity(ph, fc: np.ndarray, S: np.ndarray) -> None:
     """Every non-zero force-constant block from a primitive atom must have a unique
     shortest vector (phonopy's multiplicity 1), or phonopy's phases are averaged."""
     _, multi = ph.primitive.get_smallest_vectors()
-    p2s = np.asarray(ph.primitive.p2s_map)
-    nonzero = np.any(fc[p2s] != 0, axis=(2, 3))  # (n_prim, n_super)
+    nonzero = np.any(fc != 0, axis=(2, 3))  # compact: (n_prim, n_super)
     counts = multi[:, :, 0].T  # (n_prim, n_super)
     bad = nonzero & (counts != 1)
     if np.any(bad):
