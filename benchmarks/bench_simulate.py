@@ -64,7 +64,7 @@ def sparse_verlet(sc, q0, v0, dt, substeps, n_samples):
     a = -(K @ q) * minv
     rec = np.empty((n_samples, sc.n_layers, 6))
     rec[0] = L @ v.reshape(-1, 6)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for n in range(1, n_samples):
         for _ in range(substeps):
             v += 0.5 * dt * a
@@ -72,8 +72,8 @@ def sparse_verlet(sc, q0, v0, dt, substeps, n_samples):
             a = -(K @ q) * minv
             v += 0.5 * dt * a
         rec[n] = L @ v.reshape(-1, 6)
-    elapsed = time.perf_counter() - t0
-    return q.reshape(-1, 6), v.reshape(-1, 6), rec, elapsed, K.nnz
+    elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return q.reshape(-1, 6), v.reshape(-1, 6), rec, elapsed, cpu, K.nnz
 
 
 def try_lammps():
@@ -103,10 +103,10 @@ def main(argv=None):
     args = p.parse_args(argv)
 
     crystal = granphon.paper_crystal()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = wave_propagation(crystal, args.excitation, args.layers, tuple(args.cross_section),
                            args.samples, args.sample_dt, progress=False)
-    total = time.perf_counter() - t0
+    total, cpu = time.perf_counter() - t0, time.process_time() - c0
     sc = res.supercell
     steps = (args.samples - 1) * res.substeps
     bead_steps = sc.n_beads * steps
@@ -114,15 +114,16 @@ def main(argv=None):
           f"{sc.beads_per_layer[0]} beads), {args.samples} samples every {args.sample_dt:g} s, "
           f"dt = {res.dt:.4g} s ({res.substeps} steps/sample, dt*omega_max = "
           f"{res.dt * res.omega_max:.3f}), {steps} steps = {bead_steps:.3g} bead-steps")
-    print(f"granphon  : integration {res.elapsed:7.2f} s ({bead_steps / res.elapsed:.3g} "
-          f"bead-steps/s); whole call incl. setup {total:.2f} s")
+    print(f"granphon  : integration {res.elapsed:7.2f} s wall ({bead_steps / res.elapsed:.3g} "
+          f"bead-steps/s); whole call incl. setup {total:.2f} s wall, {cpu:.2f} s CPU")
 
     # the same initial state as wave_propagation's default amplitude
     q0, v0 = initial_state(args.excitation, sc, 1e-5, None, res.omega_max)
-    qb, vb, recb, tb, nnz = sparse_verlet(sc, q0, v0, res.dt, res.substeps, args.samples)
-    print(f"baseline  : scipy.sparse CSR velocity Verlet ({nnz} non-zeros) {tb:7.2f} s "
-          f"({bead_steps / tb:.3g} bead-steps/s)")
-    print(f"speed-up  : {tb / res.elapsed:.2f}x")
+    qb, vb, recb, tb, cb, nnz = sparse_verlet(sc, q0, v0, res.dt, res.substeps, args.samples)
+    print(f"baseline  : scipy.sparse CSR velocity Verlet ({nnz} non-zeros) {tb:7.2f} s wall "
+          f"({bead_steps / tb:.3g} bead-steps/s), {cb:.2f} s CPU")
+    print(f"speed-up  : {tb / res.elapsed:.2f}x wall-clock integration "
+          f"({cb / cpu:.2f}x in CPU time, granphon's whole call against the baseline loop)")
     dq = np.max(np.abs(qb - res.final_displacement)) / np.max(np.abs(qb))
     dv = np.max(np.abs(recb[:, :, :3] - res.velocity)) / np.max(np.abs(recb[:, :, :3]))
     print(f"agreement : final state max rel. difference {dq:.2e}, layer velocities {dv:.2e}")

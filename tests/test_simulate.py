@@ -267,6 +267,22 @@ def test_ridges_lie_on_discrete_branches_within_one_bin(fixture, excitation, req
     assert checked >= 0.9 * (len(rd.k) - 1)
 
 
+@pytest.mark.parametrize("excitation", ["L", "T", "R"])
+def test_ridges_sit_on_verlet_shifted_branches_to_a_twentieth_of_a_bin(excitation, fcc_rolling):
+    # what is left of the ridge-branch distance is the integrator's own, known dispersion:
+    # a mode at w runs at (2/dt) arcsin(w dt/2) under leapfrog
+    res = wave_propagation(fcc_rolling, excitation, **SMALL)
+    raw = res.ridges(threshold=0.05)
+    fixed = res.ridges(threshold=0.05, correct_verlet=True)
+    _, omega = res.branches(raw.k)
+    shifted = 2 / res.dt * np.arcsin(omega * res.dt / 2)
+    for q in range(1, len(raw.k)):
+        p = raw.omega[q][np.isfinite(raw.omega[q])]
+        assert np.min(np.abs(p[:, None] - shifted[q][None]), axis=1).max() < 0.05 * raw.resolution
+        p = fixed.omega[q][np.isfinite(fixed.omega[q])]
+        assert np.min(np.abs(p[:, None] - omega[q][None]), axis=1).max() < 0.05 * raw.resolution
+
+
 def test_T_kick_feeds_two_branches_and_L_kick_one(fcc_crystal):
     rT = wave_propagation(fcc_crystal, "T", **SMALL).ridges(threshold=0.05)
     rL = wave_propagation(fcc_crystal, "L", **SMALL).ridges(threshold=0.05)

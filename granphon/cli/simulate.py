@@ -101,8 +101,10 @@ class Command:
         print(
             f"{res.supercell.n_beads} beads, {res.n_samples} samples, dt = {res.dt:.4g} s "
             f"({res.substeps} steps/sample), integration {res.elapsed:.2f} s "
-            f"({res.bead_steps_per_second:.3g} bead-steps/s), energy drift (leapfrog "
-            f"invariant) {res.energy.drift('shadow' if not res.nonlinear else 'total'):.2e}; "
+            f"({res.bead_steps_per_second:.3g} bead-steps/s), relative energy drift "
+            + (f"(total energy) {res.energy.drift('total'):.2e}" if res.nonlinear else
+               f"(leapfrog invariant) {res.energy.drift('shadow'):.2e}")
+            + f"; "
             f"wrote {args.out}" + (f" and {args.data}" if args.data else "")
         )
         return 0

@@ -306,7 +306,16 @@ class WavePropagation:
         """The component shown by default: the kinetic-energy map."""
         return "kinetic"
 
-    def dispersion(self, component: str | None = None, window="hann"):
+    def verlet_to_physical(self, omega) -> np.ndarray:
+        """Undo Verlet's numerical dispersion: a linear mode of frequency ``w`` (rad/s)
+        oscillates in the simulation at ``W = (2/dt) arcsin(w dt / 2)``; this returns
+        ``w = (2/dt) sin(W dt / 2)`` for simulated frequencies ``W`` (rad/s).  Exact for
+        the linear model, a small-amplitude approximation for the Hertz model."""
+        W = np.asarray(omega, float)
+        return 2.0 / self.dt * np.sin(np.clip(W * self.dt / 2, 0.0, np.pi / 2))
+
+    def dispersion(self, component: str | None = None, window="hann",
+                   correct_verlet: bool = False):
         """2D-FFT dispersion map (see :func:`dispersion_map`).
 
         Parameters
@@ -317,6 +326,9 @@ class WavePropagation:
             three angular velocities (weight ``I``), which shows every excited branch with
             its share of the kinetic energy (m/s kg^1/2 units).
         window : {"hann", "boxcar", None}
+        correct_verlet : bool
+            Map the frequency axis through :meth:`verlet_to_physical` (then slightly
+            non-uniform), removing the integrator's frequency shift.
 
         Returns
         -------
@@ -324,6 +336,12 @@ class WavePropagation:
         omega : ndarray (n_w,), rad/s, >= 0
         magnitude : ndarray (n_w, n_k)
         """
+        k, omega, mag = self._dispersion(component, window)
+        if correct_verlet:
+            omega = self.verlet_to_physical(omega)
+        return k, omega, mag
+
+    def _dispersion(self, component, window):
         component = self.default_component() if component is None else component
         d = self.supercell.layer_spacing
         if component != "kinetic":
@@ -338,13 +356,20 @@ class WavePropagation:
                 total = weight * mag**2 if total is None else total + weight * mag**2
         return k, omega, np.sqrt(total)
 
-    def ridges(self, component: str | None = None, window="hann", **kwargs) -> Ridges:
+    def ridges(self, component: str | None = None, window="hann", correct_verlet: bool = False,
+               **kwargs) -> Ridges:
         """Ridges of :meth:`dispersion` (peak frequencies per k, per branch where
         separable); keyword arguments go to :func:`find_ridges`.  The static content
-        below one frequency bin is ignored."""
-        k, omega, mag = self.dispersion(component, window)
+        below 1.5 frequency bins is ignored.  ``correct_verlet`` maps the peak
+        frequencies through :meth:`verlet_to_physical`."""
+        k, omega, mag = self._dispersion(component, window)
         kwargs.setdefault("omega_min", 1.5 * omega[1])
-        return find_ridges(k, omega, mag, **kwargs)
+        r = find_ridges(k, omega, mag, **kwargs)
+        if correct_verlet:
+            r = Ridges(k=r.k, omega=self.verlet_to_physical(r.omega),
+                       bin_omega=self.verlet_to_physical(r.bin_omega), magnitude=r.magnitude,
+                       resolution=r.resolution)
+        return r
 
     def branches(self, k=None) -> tuple[np.ndarray, np.ndarray]:
         """The discrete model's branches along the propagation direction.
