@@ -128,7 +128,10 @@ class HertzMindlin(ContactLaw):
 
     def __post_init__(self):
         object.__setattr__(self, "young", _check("young (Pa)", self.young, positive=True))
-        nu = float(self.poisson)
+        try:
+            nu = float(self.poisson)
+        except (TypeError, ValueError):
+            nu = float("nan")
         if not np.isfinite(nu) or not (-1.0 < nu < 0.5):
             raise GranphonError(
                 f"poisson must lie in (-1, 0.5) for an elastic solid, got {self.poisson!r}"

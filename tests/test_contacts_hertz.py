@@ -96,9 +96,6 @@ def test_poisson_outside_elastic_range_raises(nu):
         HertzMindlin(E, nu, F0)
 
 
-@pytest.mark.xfail(strict=True, reason="contacts.HertzMindlin converts poisson with a bare "
-                   "float(): a non-number raises ValueError/TypeError, not GranphonError; fix "
-                   "by routing poisson through contacts._check")
 @pytest.mark.parametrize("nu", ["abc", None])
 def test_non_numeric_poisson_raises_granphon_error(nu):
     with pytest.raises(GranphonError):
