@@ -75,6 +75,17 @@ def test_pseudo_atoms_carry_bead_mass_and_inertia(fcc, hcp):
     np.testing.assert_allclose(cell.scaled_positions[0], cell.scaled_positions[1])
 
 
+@pytest.mark.parametrize("name", ["fcc", "hcp"])
+def test_phonopy_finds_the_packing_point_group_on_the_pseudo_atom_cell(name, request):
+    """Mesh reduction uses ph.primitive_symmetry: it must be the packing's own group
+    (Fm-3m / P6_3/mmc: 48 / 24 point operations), not lowered by the co-located pairs."""
+    crystal = request.getfixturevalue(name)
+    ph = request.getfixturevalue(name + "_ph")
+    report = granphon.symmetry(crystal.atoms)
+    assert ph.primitive_symmetry.dataset.number == report.number
+    assert len(ph.primitive_symmetry.pointgroup_operations) == {"fcc": 48, "hcp": 24}[name]
+
+
 def test_two_bead_species_get_their_own_symbols_and_still_match():
     atoms = granphon.sc(A).repeat((2, 1, 1))
     atoms.arrays["density"][1] = 7800.0  # steel and glass beads alternate along x
