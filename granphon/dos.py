@@ -4,6 +4,8 @@ The DOS per cell is
 
     g(omega) = (1 / N_k) sum_k sum_nu delta(omega - omega_nu(k)),
 
+with ``omega_nu(k)`` the plane-wave solutions of the equations of motion (paper,
+eqs. ``eqmottrans``, ``eqmotrot``) from :meth:`GranularCrystal.modes`,
 normalised so that ``int_0^inf g d omega = 6 n`` (``n`` beads per cell), sampled
 on a Gamma-centred ``n1 x n2 x n3`` mesh of the first Brillouin zone.  Each mode
 is split by its kinetic-energy weights (:attr:`granphon.dynamics.Modes.translational`):

@@ -1,8 +1,8 @@
 """Group and phase velocities of a granular crystal; slowness and wave surfaces.
 
 Group velocity (Hellmann-Feynman): with the mass-weighted dynamical matrix
-``D(k)`` of :mod:`granphon.dynamics` (phase ``exp(i k.D_e)``) and its unit
-eigenvectors ``e_nu``,
+``D(k)`` of :mod:`granphon.dynamics` (plane waves of eqs. ``eqmottrans``,
+``eqmotrot``; phase ``exp(i k.D_e)``) and its unit eigenvectors ``e_nu``,
 
     v_nu(k) = d omega_nu / d k = Re(e_nu^H (dD/dk) e_nu) / (2 omega_nu),
     dD/dk = sum_e i D_e H_e exp(i k.D_e) / sqrt(M_i M_j),
@@ -21,11 +21,13 @@ Christoffel-like tensor
 
 returned by :func:`acoustic_tensor` in (m/s)^2.  Its eigenvalues along a unit
 direction are the squared sound speeds (phase = group speed along ``k`` for
-``k -> 0``); the rotational coupling lowers the transverse speeds (FCC in the
-paper's orientation along x: ``c_L = a sqrt((k_n + k_s)/m)``,
-``c_TR = a sqrt((k_n + k_s)/(2 m))`` instead of ``a sqrt((k_n + 3 k_s)/(2 m))``
-without it).  Rolling and twisting stiffness do not enter: a uniform rotation
-twists no contact.
+``k -> 0``); the rotational coupling lowers the transverse speeds.  FCC in the
+paper's orientation along x: ``c_L = a sqrt((k_n + k_s)/m)`` (paper, eq.
+``eqdispdiscL``) and ``c_TR = a sqrt((k_n + k_s)/(2 m))`` (eq. ``eqdispdiscTR``),
+instead of ``a sqrt((k_n + 3 k_s)/(2 m))`` without the coupling; both are
+reproduced to round-off (``tests/test_velocity.py``).  Rolling and twisting
+stiffness do not enter (eqs. ``eqdispdiscLCOH``, ``eqdispdiscTRCOH``): a uniform
+rotation twists no contact.
 
 Slowness surface: ``s(n) = n / c(n)`` (s/m) for the three acoustic branches; wave
 (ray) surface: their group velocities ``v(n)`` (m/s) in the long-wave limit.

@@ -15,7 +15,8 @@ Beads of a second, third ... species (different diameter or density) get further
 pairs of element symbols, so phonopy's symmetry search never mixes them.  The
 6-DOF real-space blocks :attr:`GranularCrystal.onsite` and
 :attr:`GranularCrystal.offsite` (the contact law of
-:func:`granphon.crystal.contact_blocks`, never recomputed here) are split into
+:func:`granphon.crystal.contact_blocks`, i.e. the paper's eqs. ``eqforce``,
+``eqmoment``, never recomputed here) are split into
 the ``(2 N_s, 2 N_s, 3, 3)`` supercell force constants phonopy expects
 (``N_s`` beads in the supercell).  The blocks mix units (N/m, N, N m/rad), but
 every element of phonopy's mass-weighted dynamical matrix is in (rad/s)^2, so the
