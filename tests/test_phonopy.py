@@ -301,6 +301,25 @@ def test_band_yaml_matches_phonopy_own_band_yaml(bands, fcc, fcc_ph, tmp_path):
     np.testing.assert_allclose(d["distance"], p["distance"], rtol=1e-6, atol=1e-6)
 
 
+def test_band_yaml_eigenvectors_are_phonopys_for_the_pseudo_atoms(fcc, fcc_ph, tmp_path):
+    bs = fcc.band_structure("GX", 12)
+    ours = tmp_path / "ours.yaml"
+    write_band_yaml(bs, ours, crystal=fcc, eigenvectors=True)
+    d = read_band_yaml(ours)
+    np.testing.assert_allclose(d["eigenvectors"], bs.eigenvectors, atol=1e-13)
+    fcc_ph.run_band_structure([d["qpoints"]], with_eigenvectors=True)
+    theirs = tmp_path / "theirs.yaml"
+    fcc_ph.write_yaml_band_structure(filename=str(theirs))
+    p = read_band_yaml(theirs)
+    # away from Gamma, the L branch (non-degenerate) is the same vector up to a phase
+    w = bs.omega[1:]
+    for i in range(1, 12):
+        b_ours = int(np.argmax(bs.labels[i] == "L"))
+        b_ph = int(np.argmin(np.abs(p["frequency"][i] - w[i - 1, b_ours] / (2 * np.pi))))
+        overlap = np.vdot(d["eigenvectors"][i, :, b_ours], p["eigenvectors"][i, :, b_ph])
+        assert abs(overlap) == pytest.approx(1.0, abs=1e-9)
+
+
 def test_band_yaml_segments_share_their_special_points(fcc, tmp_path):
     bs = fcc.band_structure("GXW", 30)
     out = tmp_path / "gxw.yaml"

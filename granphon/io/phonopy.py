@@ -533,7 +533,7 @@ def _join(values, fmt: str) -> str:
 
 
 def write_band_yaml(band_structure, filename="band.yaml", force: bool = False,
-                    unit: str = "Hz", crystal=None) -> None:
+                    unit: str = "Hz", crystal=None, eigenvectors: bool = False) -> None:
     """Write a granphon band structure as phonopy's ``band.yaml``.
 
     ``phonopy-bandplot band.yaml`` (and ``phonopy-bandplot --gnuplot``) read it.
@@ -553,6 +553,11 @@ def write_band_yaml(band_structure, filename="band.yaml", force: bool = False,
     crystal : GranularCrystal, optional
         If given, the pseudo-atom cell (:func:`pseudo_atoms`) is written as the
         structure (``natom`` = 2 n, masses in kg and kg m^2).
+    eigenvectors : bool
+        Also write the mass-weighted eigenvectors (``band_structure.eigenvectors``):
+        granphon's DOF order ``(u, w)`` per bead is phonopy's order for the pseudo-atoms
+        ``(U_b, W_b)``, and the phase convention is the same, so phonopy tools read them
+        as they are.
 
     Notes
     -----
@@ -587,6 +592,12 @@ def write_band_yaml(band_structure, filename="band.yaml", force: bool = False,
     frac = kpts @ cell.T / (2 * np.pi)
     dist = np.asarray(bs.distance, float) / (2 * np.pi)
     segs = _segments(bs)
+    if eigenvectors:
+        vecs = getattr(bs, "eigenvectors", None)
+        if vecs is None:
+            raise GranphonError("this band structure carries no eigenvectors: pass "
+                                "eigenvectors=False")
+        vecs = np.asarray(vecs)
     rec = np.linalg.inv(cell).T  # rows: reciprocal vectors without 2 pi, 1/m
     nq = sum(len(s[0]) for s in segs)
     lines = [
@@ -632,6 +643,11 @@ def write_band_yaml(band_structure, filename="band.yaml", force: bool = False,
             for b, f in enumerate(freq[i]):
                 lines.append(f"  - # {b + 1}")
                 lines.append(f"    frequency: {f:.12e}")
+                if eigenvectors:
+                    lines.append("    eigenvector:")
+                    for atom, e in enumerate(vecs[i, :, b].reshape(-1, 3)):
+                        lines.append(f"    - # atom {atom + 1}")
+                        lines += [f"      - [ {c.real:.14e}, {c.imag:.14e} ]" for c in e]
         lines.append("")
     path.write_text("\n".join(lines) + "\n")
 
@@ -639,7 +655,8 @@ def write_band_yaml(band_structure, filename="band.yaml", force: bool = False,
 def read_band_yaml(filename) -> dict:
     """Read a ``band.yaml`` (phonopy's or granphon's) into plain arrays: ``qpoints``
     (N, 3) fractional, ``distance`` (N,), ``frequency`` (N, nb) in the file's units,
-    ``segment_nqpoint``, ``labels``, ``frequency_unit`` (None for phonopy's THz)."""
+    ``segment_nqpoint``, ``labels``, ``frequency_unit`` (None for phonopy's THz), and
+    ``eigenvectors`` (N, 3 natom, nb) complex if the file has them (else None)."""
     import yaml
 
     try:
@@ -648,7 +665,14 @@ def read_band_yaml(filename) -> dict:
     except OSError as exc:
         raise GranphonError(f"cannot read {filename!r}: {exc.strerror}") from None
     phonon = data["phonon"]
+    vecs = None
+    if phonon and "eigenvector" in phonon[0]["band"][0]:
+        raw = np.array([[b["eigenvector"] for b in p["band"]] for p in phonon], float)
+        # (N, nb, natom, 3, 2) -> (N, 3 natom, nb) complex
+        vecs = (raw[..., 0] + 1j * raw[..., 1]).reshape(len(phonon), raw.shape[1], -1)
+        vecs = vecs.transpose(0, 2, 1)
     return {
+        "eigenvectors": vecs,
         "qpoints": np.array([p["q-position"] for p in phonon], float),
         "distance": np.array([p["distance"] for p in phonon], float),
         "frequency": np.array([[b["frequency"] for b in p["band"]] for p in phonon], float),
