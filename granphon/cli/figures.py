@@ -1,0 +1,35 @@
+"""``granphon figures``: every figure of the paper and a summary table."""
+
+from __future__ import annotations
+
+__all__ = ["Command"]
+
+
+class Command:
+    name = "figures"
+    help = "regenerate every figure of the paper and a table of its numbers (docs/figures)"
+    description = (
+        "Regenerate the paper's figures (discrete dispersion with approximations, frictional "
+        "and both rolling/twisting cases; simulation 2D-FFT maps at the paper's size; "
+        "Cosserat and enhanced micropolar comparisons) and summary.md, a table of the "
+        "cut-off frequencies and long-wavelength coefficients: paper's printed value, "
+        "granphon's value, status. Frequencies normalised by the longitudinal cut-off."
+    )
+
+    @staticmethod
+    def add_arguments(parser) -> None:
+        parser.add_argument("--out", default="docs/figures",
+                            help="existing directory to write the PNG files and summary.md")
+        parser.add_argument("--no-simulation", action="store_true",
+                            help="skip the time-domain simulation maps (the slow part)")
+        parser.add_argument("--force", action="store_true",
+                            help="overwrite figures already in the directory")
+
+    @staticmethod
+    def run(args) -> int:
+        from granphon.figures import make_all
+
+        paths = make_all(args.out, force=args.force, simulation=not args.no_simulation)
+        for p in paths:
+            print(f"wrote {p}")
+        return 0
