@@ -140,6 +140,17 @@ def test_rigid_translation_is_free_but_uniform_rotation_is_not(fcc, fcc_ph):
     np.testing.assert_allclose(rotate[0], 0.0, atol=1e-12 * scale)  # centrosymmetric
 
 
+def test_beads_outside_the_cell_and_a_non_diagonal_supercell_still_match():
+    atoms = granphon.hcp(A)
+    atoms.positions += 1.3 * atoms.cell[0] - 0.7 * atoms.cell[2]
+    crystal = GranularCrystal(atoms, granphon.paper_glass(1e-4, 1e-4).linearize(A))
+    k = random_k(10, seed=9)
+    w = crystal.omega(k) / (2 * np.pi)
+    ph = to_phonopy(crystal, supercell=[[3, 1, 0], [0, 3, 0], [1, 0, 2]])
+    ph.run_qpoints(k_to_q(ph, k))
+    assert np.max(np.abs(ph.qpoints.frequencies - w)) / np.max(w) < 1e-12
+
+
 def test_too_small_supercell_is_refused(fcc):
     with pytest.raises(GranphonError, match="too small"):
         to_phonopy(fcc, supercell=2)
