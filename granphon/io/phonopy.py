@@ -75,7 +75,7 @@ import warnings
 import numpy as np
 from phonopy import Phonopy
 
-from ..build import length_scale
+from ..build import _species, length_scale
 from ..errors import GranphonError
 from . import check_output_path
 
@@ -113,21 +113,13 @@ def _symbol_pairs(n: int) -> list[tuple[str, str]]:
     return pairs
 
 
-def _species(crystal) -> np.ndarray:
-    atoms = crystal.atoms
-    key = np.stack([atoms.arrays["diameter"], atoms.arrays["density"]], axis=1)
-    key = np.round(key / key.max(axis=0), 9)
-    _, numbers = np.unique(key, axis=0, return_inverse=True)
-    return numbers.ravel()
-
-
 def pseudo_atoms(crystal):
     """The crystal's cell as a :class:`phonopy.structure.atoms.PhonopyAtoms` of 2 n
     pseudo-atoms: ``2 b`` carries the translations of bead ``b`` (mass ``m``, kg),
     ``2 b + 1`` its rotations ("mass" ``I``, kg m^2); positions and cell in m."""
     from phonopy.structure.atoms import PhonopyAtoms
 
-    species = _species(crystal)
+    species = _species(crystal.atoms) - 1  # same species as granphon.symmetry
     pairs = _symbol_pairs(int(species.max()) + 1)
     symbols = [s for sp in species for s in pairs[sp]]
     masses = np.stack([crystal.mass, crystal.inertia], axis=1).ravel()
