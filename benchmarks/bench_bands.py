@@ -40,18 +40,14 @@ def phonopy_time(crystal, k, repeat):
         from granphon.io.phonopy import to_phonopy
     except ImportError:
         return None, "granphon.io.phonopy not available"
+    from granphon.io.phonopy import k_to_q
+
     ph = to_phonopy(crystal)
-    # wave vectors in phonopy's primitive reciprocal basis (phonopy may re-choose it)
-    q = k @ np.asarray(ph.primitive.cell).T / (2 * np.pi) * _length_factor(ph, crystal)
+    q = k_to_q(ph, k)  # through ph.primitive.cell: phonopy may re-choose the primitive basis
     t = best_of(lambda: ph.run_qpoints(q, with_eigenvectors=False), repeat)
-    return t, ""
-
-
-def _length_factor(ph, crystal):
-    """phonopy's cell may be stored in a scaled length unit; compare volumes."""
-    vol_ph = abs(np.linalg.det(np.asarray(ph.primitive.cell)))
-    n_ph = len(ph.primitive) // 2
-    return (crystal.volume / crystal.n_beads / (vol_ph / n_ph)) ** (1 / 3)
+    freq = ph.qpoints.frequencies[:1000] * 2 * np.pi  # Hz -> rad/s
+    err = np.abs(freq - crystal.omega(k[:1000])).max() / freq.max()
+    return t, f"(max rel. diff {err:.1e})"
 
 
 def main():
@@ -75,7 +71,7 @@ def main():
         del D
         t_ph, why = phonopy_time(crystal, k, args.repeat)
         ph = f"{t_ph:10.3f}" if t_ph is not None else f"{'n/a':>10s}"
-        ratio_ph = f"{t_ph / t_gp:17.2f}" if t_ph is not None else f"{why:>17s}"
+        ratio_ph = f"{t_ph / t_gp:17.2f} {why}" if t_ph is not None else f"{why:>17s}"
         print(f"{name:8s} {t_gp:10.3f} {t_floor:10.3f} {t_gp / t_floor:7.2f} {ph} {ratio_ph}")
     if args.memory:
         import tracemalloc

@@ -251,6 +251,13 @@ class BandStructure:
             raise GranphonError(f"unknown unit {unit!r}: use 'Hz', 'kHz' or 'rad/s'")
         return AseBS(self.path, np.sort(self.omega, axis=1)[None] * factor, reference=0.0)
 
+    def write_band_yaml(self, filename: str = "band.yaml", force: bool = False, **kwargs):
+        """Write phonopy's ``band.yaml`` (frequencies in Hz) so ``phonopy-bandplot`` reads
+        it; see :func:`granphon.io.phonopy.write_band_yaml`."""
+        from .io.phonopy import write_band_yaml
+
+        write_band_yaml(self, filename, force=force, **kwargs)
+
     def to_dict(self) -> dict:
         """Plain data (lists) for JSON: SI units (rad/m, rad/s)."""
         return {

@@ -317,3 +317,32 @@ class GranularCrystal:
         from .bands import band_structure
 
         return band_structure(self, path, npoints, **kwargs)
+
+    # --- one-line conveniences to the modules that read a crystal ---------------------
+    def to_phonopy(self, supercell=None):
+        """This crystal as a :class:`phonopy.Phonopy` (two pseudo-atoms per bead, SI in,
+        Hz out); see :func:`granphon.io.phonopy.to_phonopy`."""
+        from .io.phonopy import to_phonopy
+
+        return to_phonopy(self, supercell)
+
+    def density_of_states(self, mesh=(20, 20, 20), **kwargs):
+        """Density of states on a k-mesh (per rad/s per cell); see
+        :func:`granphon.dos.density_of_states`."""
+        from .dos import density_of_states
+
+        return density_of_states(self, mesh, **kwargs)
+
+    def group_velocity(self, k, direction=None):
+        """Group velocities (m/s) at ``k`` (..., 3) rad/m; see
+        :func:`granphon.velocity.group_velocity`."""
+        from .velocity import group_velocity
+
+        return group_velocity(self, k, direction)
+
+    def phase_velocity(self, direction, wavenumber=None):
+        """Phase velocities (m/s) along ``direction``; see
+        :func:`granphon.velocity.phase_velocity`."""
+        from .velocity import phase_velocity
+
+        return phase_velocity(self, direction, wavenumber)

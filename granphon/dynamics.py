@@ -142,6 +142,35 @@ def _negligible(part, whole) -> bool:
     return not np.size(part) or np.abs(part).max() <= 1e-12 * scale
 
 
+def _inversion_permutation(crystal) -> np.ndarray | None:
+    """Bead permutation of an inversion symmetry of the packing (spglib, on the
+    diameter-scaled cell), or None when the packing is not centrosymmetric."""
+    import spglib
+
+    from .build import _species, length_scale
+
+    spglib.error.OLD_ERROR_HANDLING = False
+    atoms = crystal.atoms
+    frac = atoms.get_scaled_positions()
+    cell = (np.asarray(atoms.cell) / length_scale(atoms), frac, _species(atoms))
+    try:
+        ops = spglib.get_symmetry(cell, symprec=1e-5)
+    except Exception:  # noqa: BLE001 - no symmetry found: no shortcut, not an error
+        return None
+    for rot, t in zip(ops["rotations"], ops["translations"], strict=True):
+        if np.array_equal(rot, -np.eye(3, dtype=int)):
+            image = -frac + t
+            diff = image[:, None, :] - frac[None, :, :]
+            diff -= np.round(diff)
+            dist = np.linalg.norm(diff @ np.asarray(atoms.cell), axis=-1)
+            perm = np.argmin(dist, axis=1)
+            scale = float(np.min(atoms.arrays["diameter"]))
+            if np.all(dist[np.arange(len(frac)), perm] < 1e-6 * scale) and \
+                    len(set(perm.tolist())) == len(perm):
+                return perm
+    return None
+
+
 class DynamicalMatrix:
     """Batched ``D(k)`` of a :class:`~granphon.GranularCrystal`.
 
@@ -189,24 +218,38 @@ class DynamicalMatrix:
             mats.append(m)
         self._real, self._imag = mats
         self._vectors = c.vector[fwd]
-        # Where every bead is a centre of inversion of its contact star, the u-u and
-        # w-w blocks of D are real and the u-w blocks imaginary: rotations move a
-        # quarter period out of phase with displacements.  Then S^H D S with
-        # S = diag(1 for u, i for w) is real symmetric, and the real eigensolver
-        # (several times faster than the complex one) gives the same omega.
-        dof_rot = np.tile(np.r_[np.zeros(3, bool), np.ones(3, bool)], n)
-        row_rot, col_rot = np.meshgrid(dof_rot, dof_rot, indexing="ij")
-        cross = (row_rot != col_rot).ravel()
-        sign = np.where((~row_rot & col_rot).ravel(), -1.0, 1.0)
-        self.real_form = (
-            self._dense
-            and _negligible(self._real[:, cross], self._real)
-            and _negligible(self._imag[:, ~cross], self._imag)
-            and _negligible(self._onsite[cross], self._onsite)
-        )
-        if self.real_form:
-            self._real_sin = np.where(cross, sign, 0.0) * self._imag
-            self._rot = dof_rot
+        # Inversion symmetry x -> -x + t maps bead i to pi(i) and turns u (polar) into -u,
+        # w (axial) into w: D(k)^* = D(-k) = P D(k) P with P = perm (x) diag(-1, -1, -1, 1,
+        # 1, 1), a real symmetric involution.  With P = Q diag(+-1) Q^T and
+        # V = Q diag(1 or i), V^H D(k) V is real symmetric for every k (the antiunitary
+        # P K squares to one), so the real eigensolver -- several times faster than the
+        # complex one -- gives the same omega.  For a Bravais packing V = diag(i for u, 1
+        # for w): rotations move a quarter period out of phase with displacements.
+        self.real_form = False
+        perm = _inversion_permutation(crystal) if self._dense else None
+        if perm is not None:
+            R = np.diag([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
+            P = np.kron(np.eye(n)[perm], R)  # block (pi(i), i) = R
+            evals, Q = np.linalg.eigh(P)
+            V = Q * np.where(evals > 0, 1.0, 1j)
+
+            def rotate(flat):  # Re(V^H M V) for rows of flattened (size, size) matrices
+                M = flat.reshape(-1, size, size)
+                return np.einsum("ai,uab,bj->uij", V.conj(), M, V).reshape(len(M), -1)
+
+            real = rotate(self._real)
+            sin = rotate(1j * self._imag)
+            onsite = rotate(self._onsite[None])[0]
+            # single terms may be complex; their sum is real for every k (checked here on
+            # random k), so the real parts of the terms add up to the matrix
+            probe = np.random.default_rng(0).normal(size=(8, 3)) @ crystal.reciprocal_cell
+            th = probe @ self._vectors.T
+            total = np.cos(th) @ real + np.sin(th) @ sin + onsite
+            if _negligible(total.imag, total.real):
+                self.real_form = True
+                self._real_cos, self._real_sin = real.real.copy(), sin.real.copy()
+                self._real_onsite = onsite.real.copy()
+                self._V = V
         self.scale = float(np.max(np.abs(np.diagonal(self.onsite, axis1=1, axis2=2))))
 
     def _products(self, k: np.ndarray, sin_matrix) -> tuple[np.ndarray, np.ndarray]:
@@ -240,10 +283,13 @@ class DynamicalMatrix:
         return out.reshape(len(k), self.size, self.size)
 
     def _build_real(self, k: np.ndarray) -> np.ndarray:
-        """The real symmetric ``S^H D S`` (see ``real_form``) for k (N, 3)."""
-        re, im = self._products(k, self._real_sin)
-        re += im
-        return re.reshape(len(k), self.size, self.size)
+        """The real symmetric ``V^H D V`` (see ``real_form``) for k (N, 3)."""
+        d = self._vectors
+        theta = k[:, 0:1] * d[:, 0] + k[:, 1:2] * d[:, 1] + k[:, 2:3] * d[:, 2]
+        out = np.einsum("nu,ux->nx", np.cos(theta), self._real_cos)
+        out += np.einsum("nu,ux->nx", np.sin(theta), self._real_sin)
+        out += self._real_onsite
+        return out.reshape(len(k), self.size, self.size)
 
     def matrix(self, k) -> np.ndarray:
         """``D(k)`` in (rad/s)^2: ``k`` (..., 3) Cartesian rad/m -> (..., 6n, 6n) complex
@@ -315,8 +361,7 @@ class DynamicalMatrix:
             dirs = np.where(np.linalg.norm(flat, axis=1, keepdims=True) > 0, flat, dirs)
         if self.real_form:
             w2, real_vec = np.linalg.eigh(self._build_real(flat))
-            vec = real_vec.astype(complex)
-            vec[:, self._rot] *= 1j
+            vec = np.einsum("ij,njb->nib", self._V, real_vec)
         else:
             w2, vec = np.linalg.eigh(self.matrix(flat))
         w = np.sqrt(self._check_stable(w2, flat))

@@ -256,11 +256,16 @@ def test_unstable_packing_raises_instead_of_nan():
         crystal.omega(np.array([[1.0, 2.0, 3.0]]) * 100)
 
 
-@pytest.mark.parametrize("builder", [gp.fcc, gp.bcc, gp.sc])
-def test_real_form_gives_the_complex_eigenvalues(builder, paper_contact, rng):
-    # centrosymmetric Bravais packings are solved through the real symmetric S^H D S
+@pytest.mark.parametrize(
+    "atoms",
+    [gp.fcc(A, RHO), gp.bcc(A, RHO), gp.sc(A, RHO), gp.hcp(A, RHO),
+     gp.hcp(A, RHO).repeat((2, 1, 1)), gp.fcc(A, RHO, "cubic").repeat((1, 2, 1))],
+    ids=["fcc", "bcc", "sc", "hcp", "hcp-211", "fcc-121"],
+)
+def test_real_form_gives_the_complex_eigenvalues(atoms, paper_contact, rng):
+    # centrosymmetric packings are solved through the real symmetric V^H D V
     law = paper_contact.with_rotational(0.05, 0.02)
-    crystal = gp.GranularCrystal(builder(A, RHO), law)
+    crystal = gp.GranularCrystal(atoms, law)
     assert crystal.dynamics.real_form
     k = _random_k(rng, 30)
     w2 = np.linalg.eigvalsh(crystal.dynamical_matrix(k))
@@ -270,3 +275,18 @@ def test_real_form_gives_the_complex_eigenvalues(builder, paper_contact, rng):
     D = crystal.dynamical_matrix(k)
     resid = D @ modes.eigenvectors - modes.eigenvectors * modes.omega[:, None, :] ** 2
     assert np.abs(resid).max() < 1e-9 * w2.max()
+
+
+def test_packing_without_inversion_uses_the_complex_solver(paper_contact, rng):
+    # a zinc-blende-like packing of two bead sizes has no inversion centre
+    from ase.build import bulk
+
+    a = 1.0
+    zb = bulk("ZnS", "zincblende", a=4 * a / np.sqrt(3))
+    atoms = gp.make_packing(zb, diameter=[1.2 * a, 0.8 * a], density=RHO)
+    crystal = gp.GranularCrystal(atoms, paper_contact.with_rotational(1e-2, 1e-2))
+    assert not crystal.dynamics.real_form
+    k = _random_k(rng, 10, np.pi / a)
+    w2 = np.linalg.eigvalsh(crystal.dynamical_matrix(k))
+    assert np.allclose(crystal.omega(k) ** 2, np.clip(w2, 0, None), rtol=1e-10,
+                       atol=1e-12 * w2.max())

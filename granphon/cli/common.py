@@ -52,9 +52,14 @@ def crystal_from_args(args):
 
     name = args.lattice
     if os.path.exists(name):
-        import ase.io
+        if name.lower().endswith((".extxyz", ".xyz")):
+            from granphon.io.ase import read_extxyz  # granphon's own extxyz keeps units
 
-        atoms = ase.io.read(name)
+            atoms = read_extxyz(name)
+        else:
+            import ase.io
+
+            atoms = ase.io.read(name)
         atoms = make_packing(
             atoms,
             diameter=None if "diameter" in atoms.arrays else args.diameter,

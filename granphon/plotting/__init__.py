@@ -6,5 +6,9 @@ cut-off, as in the paper's figures).
 """
 
 from .bands import frequency_axis, plot_bands
+from .continuum import overlay_long_wave, overlay_models
+from .dos import plot_dos, plot_slowness
+from .maps import plot_dispersion_map, plot_simulation
 
-__all__ = ["frequency_axis", "plot_bands"]
+__all__ = ["frequency_axis", "plot_bands", "overlay_models", "overlay_long_wave", "plot_dos",
+           "plot_slowness", "plot_dispersion_map", "plot_simulation"]
