@@ -390,13 +390,29 @@ class WavePropagation:
         return k, self.crystal.omega(k[:, None] * self.supercell.direction)
 
 
-def _layer_matrix(sc: LayeredSupercell):
+def _layer_average(sc: LayeredSupercell):
+    """``average(x, out)``: per-layer means of ``x`` (N, 6) into ``out`` (n_layers, 6)."""
+    counts = sc.beads_per_layer
+    per = int(counts[0])
+    if np.all(counts == per) and np.array_equal(sc.layer, np.arange(sc.n_beads) // per):
+        # layers are contiguous blocks of equal size: one small product
+        P = np.tile(np.eye(6), (per, 1)) / per  # (per * 6, 6)
+        L = sc.n_layers
+
+        def average(x, out):
+            np.matmul(x.reshape(L, per * 6), P, out=out)
+
+        return average
     import scipy.sparse as sp
 
-    counts = sc.beads_per_layer
-    data = 1.0 / counts[sc.layer]
-    return sp.csr_array((data, (sc.layer, np.arange(sc.n_beads))),
-                        shape=(sc.n_layers, sc.n_beads))
+
+    mat = sp.csr_array((1.0 / counts[sc.layer], (sc.layer, np.arange(sc.n_beads))),
+                       shape=(sc.n_layers, sc.n_beads))
+
+    def average(x, out):
+        out[...] = mat @ x
+
+    return average
 
 
 def supercell_omega_max(sc: LayeredSupercell) -> float:
@@ -545,7 +561,7 @@ def wave_propagation(
 
     N, L = sc.n_beads, sc.n_layers
     M = sc.mass_vector
-    avg = _layer_matrix(sc)
+    average = _layer_average(sc)
     rec_q = np.empty((n_samples, L, 6))
     rec_v = np.empty((n_samples, L, 6))
     kin = np.empty(n_samples)
@@ -554,21 +570,37 @@ def wave_propagation(
     q = np.ascontiguousarray(q0, float).copy()
     a = np.empty((N, 6))
     kernel(q, a)
-    s = dt * v0 + 0.5 * a  # s_{1/2} = dt v_{1/2}
+    s = np.ascontiguousarray(dt * v0 + 0.5 * a)  # s_{1/2} = dt v_{1/2}
+    M = np.ascontiguousarray(M)
     a_lin = np.empty((N, 6)) if hertz is not None else a
     dt2 = dt * dt
 
+    Mf = M.reshape(-1)
+    qf, sf, af = q.reshape(-1), s.reshape(-1), a.reshape(-1)
+    lay_q = np.empty((L, 6))
+    lay_s = np.empty((L, 6))
+    lay_a = np.empty((L, 6))
+
+    def wdot(x, y):  # sum M x y in one pass (np.dot would use a threaded BLAS)
+        return float(np.einsum("i,i,i->", Mf, x, y))
+
     def record(n: int) -> None:
-        v = (s - 0.5 * a) / dt
-        rec_q[n] = avg @ q
-        rec_v[n] = avg @ v
-        kin[n] = 0.5 * np.sum(M * v * v)
+        # synchronous velocity v_n = (s_{n+1/2} - a_n / 2) / dt is linear in s and a:
+        # average and square it without forming it
+        average(q, lay_q)
+        average(s, lay_s)
+        average(a, lay_a)
+        rec_q[n] = lay_q
+        rec_v[n] = (lay_s - 0.5 * lay_a) / dt
+        ss, sa, aa = wdot(sf, sf), wdot(sf, af), wdot(af, af)
+        kin[n] = 0.5 * (ss - sa + 0.25 * aa) / dt2
         if hertz is None:
-            pot[n] = -0.5 * np.sum(q * M * a) / dt2
-            shadow[n] = 0.5 * np.sum(M * (s - a) * s) / dt2 + pot[n]
+            pot[n] = -0.5 * wdot(qf, af) / dt2
+            # 1/2 v_{n-1/2} M v_{n+1/2} with dt v_{n-1/2} = s - a
+            shadow[n] = 0.5 * (ss - sa) / dt2 + pot[n]
         else:
             lin(q, a_lin)
-            e = -0.5 * np.sum(q * M * a_lin) / dt2
+            e = -0.5 * wdot(qf, a_lin.reshape(-1)) / dt2
             for b in range(kernel.n_basis):
                 x = kernel.overlap_change(b, lin.buffers[b], kernel.x[b])
                 e += 0.5 * float(np.sum(kernel.correction_energy(b, x)))
@@ -584,11 +616,10 @@ def wave_propagation(
         bar = tqdm(total=n_samples - 1, desc=f"wave propagation ({N} beads)", unit="sample")
     record(0)
     t0 = _time.perf_counter()
+    step = kernel.stepper(q, s, a)
     for n in range(1, n_samples):
         for _ in range(substeps):
-            q += s
-            kernel(q, a)
-            s += a
+            step()
         record(n)
         if bar is not None:
             bar.update(1)

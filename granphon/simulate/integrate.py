@@ -65,7 +65,7 @@ class LinearKernel:
             # Row chunks: a skinny (rows, 6 (1+C)) @ (6 (1+C), 6) product is fastest on one
             # thread (a multi-threaded BLAS loses time to synchronisation, badly so on a
             # busy machine) and a chunk of the gather buffer stays in cache.
-            rows = int(max(64, min(1024, 2**19 // W.size)))
+            rows = int(max(64, min(512, 2**18 // W.size)))
             self.chunks.append([
                 (self.index[b][i:i + rows], self.buffers[b][i:i + rows],
                  self.buffers[b][i:i + rows].reshape(-1, W.shape[0]), self.acc[b][i:i + rows])
@@ -79,9 +79,10 @@ class LinearKernel:
         if self.n_basis == 1:
             W = self.weights[0]
             rows = 0
+            take, matmul = q.take, np.matmul
             for idx, buf, flat, _ in self.chunks[0]:
-                np.take(q, idx, axis=0, out=buf, mode="clip")
-                np.matmul(flat, W, out=out[rows:rows + len(idx)])
+                take(idx, axis=0, out=buf, mode="clip")
+                matmul(flat, W, out=out[rows:rows + len(idx)])
                 rows += len(idx)
             return out
         out3 = out.reshape(self.n_cells, self.n_basis, 6)
@@ -92,6 +93,35 @@ class LinearKernel:
                 np.matmul(flat, W, out=acc)
             out3[:, b, :] = self.acc[b]
         return out
+
+
+    def stepper(self, q: np.ndarray, s: np.ndarray, a: np.ndarray):
+        """A function doing one leapfrog step in place: ``q += s``, ``a = kernel(q)``,
+        ``s += a`` (``s = dt v`` and ``a = dt^2 M^-1 f`` when ``scale = dt^2``); for
+        one-bead cells the kick is fused into the chunk loop while the chunk is in cache."""
+        if self.n_basis != 1 or type(self) is not LinearKernel:
+            def step():
+                np.add(q, s, out=q)
+                self(q, a)
+                np.add(s, a, out=s)
+
+            return step
+        W = self.weights[0]
+        parts, rows = [], 0
+        for idx, buf, flat, _ in self.chunks[0]:
+            n = len(idx)
+            parts.append((idx, buf, flat, a[rows:rows + n], s[rows:rows + n]))
+            rows += n
+        take, matmul, add = q.take, np.matmul, np.add
+
+        def step():
+            add(q, s, out=q)
+            for idx, buf, flat, a_c, s_c in parts:
+                take(idx, axis=0, out=buf, mode="clip")
+                matmul(flat, W, out=a_c)
+                add(s_c, a_c, out=s_c)
+
+        return step
 
 
 class HertzKernel(LinearKernel):
