@@ -95,7 +95,7 @@ def _load_lammps():
                 import lammps
 
                 lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
-                return lammps, lmp, f" (preloaded {path}: {first})"
+                return lammps, lmp, f" (libmpi preloaded from {path}; {first})"
             except OSError:
                 continue
         raise
@@ -175,6 +175,49 @@ def try_lammps(sc, q0, v0, dt, steps, bead_steps, ours, granphon_time):
             "Hooke springs)")
 
 
+_DOF = {"L": 0, "T": 1, "R": 3}
+
+
+def ridge_agreement(n_layers=200, cross_section=(4, 4), n_samples=2048):
+    """Ridges of paper-size runs against the discrete branches, in frequency bins (the
+    check of tests/test_simulate.py::test_ridges_lie_on_discrete_branches_within_one_bin)."""
+    import granphon
+    from granphon.simulate import wave_propagation
+
+    x = np.array([1.0, 0.0, 0.0])
+    base = granphon.paper_crystal()
+    a = float(base.diameter[0])
+    c = base.contact
+    cases = [("frictional", base), ("rolling/twisting (G_B = K_N a^2/10, G_T = K_S a^2/10)",
+             granphon.paper_crystal(g_b=c.k_n * a**2 / 10, g_t=c.k_s * a**2 / 10))]
+    for name, crystal in cases:
+        for exc in "LTR":
+            res = wave_propagation(crystal, exc, n_layers, cross_section, n_samples,
+                                   progress=False)
+            rd = res.ridges(threshold=0.05)
+            modes = crystal.modes(rd.k[:, None] * x, direction=x)
+            weight = np.abs(modes.eigenvectors[:, _DOF[exc], :]) ** 2
+            fed = weight >= 0.01 * weight.max(axis=1, keepdims=True)
+            worst = {"refined": 0.0, "bin": 0.0, "verlet": 0.0}
+            checked = 0
+            shifted = 2 / res.dt * np.arcsin(modes.omega * res.dt / 2)
+            for q in range(1, len(rd.k)):
+                want = np.unique(np.round(modes.omega[q][fed[q]], 3))
+                if len(want) > 1 and np.min(np.diff(want)) < 8 * rd.resolution:
+                    continue
+                checked += 1
+                for key, arr, ref in (("refined", rd.omega, modes.omega),
+                                      ("bin", rd.bin_omega, modes.omega),
+                                      ("verlet", rd.omega, shifted)):
+                    p = arr[q][np.isfinite(arr[q])]
+                    d1 = np.min(np.abs(p[:, None] - ref[q][None]), axis=1).max()
+                    worst[key] = max(worst[key], d1 / rd.resolution)
+            print(f"{name:55s} {exc}: {checked}/{len(rd.k) - 1} k, ridges per k "
+                  f"{np.mean(rd.count[1:]):.2f}; max |ridge - branch| {worst['refined']:.3f} "
+                  f"bin (raw FFT bin {worst['bin']:.3f}); vs Verlet-shifted branches "
+                  f"{worst['verlet']:.3f} bin (bin = {rd.resolution:.0f} rad/s)")
+
+
 def main(argv=None):
     import granphon
     from granphon.simulate import initial_state, wave_propagation
@@ -185,6 +228,8 @@ def main(argv=None):
     p.add_argument("--samples", type=int, default=2048)
     p.add_argument("--sample-dt", type=float, default=1e-6, help="s")
     p.add_argument("--excitation", default="T")
+    p.add_argument("--agreement", action="store_true",
+                   help="also print the ridge-vs-branch agreement of the six paper runs")
     args = p.parse_args(argv)
 
     crystal = granphon.paper_crystal()
@@ -212,7 +257,12 @@ def main(argv=None):
     dq = np.max(np.abs(qb - res.final_displacement)) / np.max(np.abs(qb))
     dv = np.max(np.abs(recb[:, :, :3] - res.velocity)) / np.max(np.abs(recb[:, :, :3]))
     print(f"agreement : final state max rel. difference {dq:.2e}, layer velocities {dv:.2e}")
+    print(f"energy    : leapfrog invariant drift {res.energy.drift('shadow'):.1e}, synchronous "
+          f"total energy {res.energy.drift('total'):.1e} (bound (omega_max dt)^2/4 = "
+          f"{(res.omega_max * res.dt) ** 2 / 4:.1e})")
     print(try_lammps(sc, q0, v0, res.dt, steps, bead_steps, res.final_velocity, res.elapsed))
+    if args.agreement:
+        ridge_agreement(args.layers, tuple(args.cross_section), args.samples)
 
 
 if __name__ == "__main__":
