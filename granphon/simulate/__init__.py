@@ -391,7 +391,8 @@ class WavePropagation:
 
 
 def _layer_average(sc: LayeredSupercell):
-    """``average(x, out)``: per-layer means of ``x`` (N, 6) into ``out`` (n_layers, 6)."""
+    """``average(x, out)``: per-layer means of ``x`` (..., N, 6) into ``out``
+    (..., n_layers, 6)."""
     counts = sc.beads_per_layer
     per = int(counts[0])
     if np.all(counts == per) and np.array_equal(sc.layer, np.arange(sc.n_beads) // per):
@@ -399,18 +400,18 @@ def _layer_average(sc: LayeredSupercell):
         P = np.tile(np.eye(6), (per, 1)) / per  # (per * 6, 6)
         L = sc.n_layers
 
-        def average(x, out):
-            np.matmul(x.reshape(L, per * 6), P, out=out)
+        def average(x, out):  # x (..., N, 6) -> out (..., n_layers, 6)
+            np.matmul(x.reshape(x.shape[:-2] + (L, per * 6)), P, out=out)
 
         return average
     import scipy.sparse as sp
 
-
     mat = sp.csr_array((1.0 / counts[sc.layer], (sc.layer, np.arange(sc.n_beads))),
                        shape=(sc.n_layers, sc.n_beads))
 
-    def average(x, out):
-        out[...] = mat @ x
+    def average(x, out):  # x (..., N, 6) -> out (..., n_layers, 6)
+        for i in np.ndindex(x.shape[:-2]):
+            out[i] = mat @ x[i]
 
     return average
 
@@ -473,7 +474,12 @@ def wave_propagation(
     nonlinear : bool or HertzMindlin
         ``True`` or a :class:`~granphon.HertzMindlin` law: Hertz's normal force around
         the static overlap (see :class:`~granphon.simulate.integrate.HertzKernel`);
-        ``True`` takes the law from ``crystal.contact``.
+        ``True`` takes the law from ``crystal.contact``.  Measured on the paper's glass
+        (``delta_0 = 14.6 nm``, L kick, docs/simulation.md): kicks up to 1 mm/s (overlap
+        changes <= 0.1 delta_0) give the linear ridges to 0.01 bin; 1 cm/s (~delta_0)
+        shifts them by <= 0.2 bin with 1 % of the map's power off the branches; 3 cm/s
+        opens contacts: ridges move by 1-5 bins (stiffer at small k, softer near the zone
+        edge) and 19 % of the power leaves the branches.
     progress : bool, optional
         Show a tqdm bar; default for runs above 5e7 bead-steps.
 
@@ -567,40 +573,43 @@ def wave_propagation(
     kin = np.empty(n_samples)
     pot = np.empty(n_samples)
     shadow = np.empty(n_samples)
-    q = np.ascontiguousarray(q0, float).copy()
-    a = np.empty((N, 6))
+    # q, s = dt v_{n+1/2} and a = dt^2 M^-1 f(q) side by side: one call averages or
+    # squares all three
+    state = np.zeros((3, N, 6))
+    q, s, a = state
+    q[...] = q0
     kernel(q, a)
-    s = np.ascontiguousarray(dt * v0 + 0.5 * a)  # s_{1/2} = dt v_{1/2}
-    M = np.ascontiguousarray(M)
+    s[...] = dt * v0 + 0.5 * a  # s_{1/2} = dt v_{1/2}
+    Mf = np.ascontiguousarray(M).reshape(-1)
     a_lin = np.empty((N, 6)) if hertz is not None else a
     dt2 = dt * dt
+    flat = state.reshape(3, -1)
+    weighted = np.empty((2, flat.shape[1]))
+    gram = np.empty((2, 3))
+    lay = np.empty((3, L, 6))
 
-    Mf = M.reshape(-1)
-    qf, sf, af = q.reshape(-1), s.reshape(-1), a.reshape(-1)
-    lay_q = np.empty((L, 6))
-    lay_s = np.empty((L, 6))
-    lay_a = np.empty((L, 6))
-
-    def wdot(x, y):  # sum M x y in one pass (np.dot would use a threaded BLAS)
-        return float(np.einsum("i,i,i->", Mf, x, y))
+    def dot(x, y):  # np.dot would call a multi-threaded BLAS ddot: slow on a busy machine
+        return float(np.einsum("i,i->", x, y))
 
     def record(n: int) -> None:
-        # synchronous velocity v_n = (s_{n+1/2} - a_n / 2) / dt is linear in s and a:
+        # the synchronous velocity v_n = (s_{n+1/2} - a_n / 2) / dt is linear in s and a:
         # average and square it without forming it
-        average(q, lay_q)
-        average(s, lay_s)
-        average(a, lay_a)
-        rec_q[n] = lay_q
-        rec_v[n] = (lay_s - 0.5 * lay_a) / dt
-        ss, sa, aa = wdot(sf, sf), wdot(sf, af), wdot(af, af)
+        average(state, lay)
+        rec_q[n] = lay[0]
+        np.multiply(lay[2], -0.5, out=rec_v[n])
+        rec_v[n] += lay[1]
+        rec_v[n] /= dt
+        np.multiply(flat[1:], Mf, out=weighted)
+        np.matmul(weighted, flat.T, out=gram)  # sum M x y for x in (s, a), y in (q, s, a)
+        ss, sa, aa, qa = gram[0, 1], gram[0, 2], gram[1, 2], gram[1, 0]
         kin[n] = 0.5 * (ss - sa + 0.25 * aa) / dt2
         if hertz is None:
-            pot[n] = -0.5 * wdot(qf, af) / dt2
+            pot[n] = -0.5 * qa / dt2
             # 1/2 v_{n-1/2} M v_{n+1/2} with dt v_{n-1/2} = s - a
             shadow[n] = 0.5 * (ss - sa) / dt2 + pot[n]
         else:
             lin(q, a_lin)
-            e = -0.5 * wdot(qf, a_lin.reshape(-1)) / dt2
+            e = -0.5 * dot(Mf * a_lin.reshape(-1), q.reshape(-1)) / dt2
             for b in range(kernel.n_basis):
                 x = kernel.overlap_change(b, lin.buffers[b], kernel.x[b])
                 e += 0.5 * float(np.sum(kernel.correction_energy(b, x)))
