@@ -18,6 +18,7 @@ import numpy as np
 from ase import Atoms
 
 from .errors import GranphonError
+from .errors import check_positive as _check_positive
 
 __all__ = [
     "fcc",
@@ -38,13 +39,6 @@ __all__ = [
 #: Glass beads of the paper's numerical section: diameter 2 mm, density 2000 kg/m^3.
 DEFAULT_DIAMETER = 2.0e-3
 DEFAULT_DENSITY = 2000.0
-
-
-def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not np.isfinite(value) or value <= 0.0:
-        raise GranphonError(f"{name} must be a positive finite number, got {value!r}")
-    return value
 
 
 def _packing(symbols_n: int, cell, positions, diameter: float, density: float) -> Atoms:

@@ -16,23 +16,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import GranphonError
+from .errors import GranphonError, check_nonnegative, check_positive
 
 __all__ = ["ContactLaw", "LinearContact", "HertzMindlin"]
 
 
 def _check(name: str, value: float, positive: bool = False) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise GranphonError(f"{name} must be a number, got {value!r}") from None
-    if not np.isfinite(value):
-        raise GranphonError(f"{name} must be finite, got {value!r}")
-    if positive and value <= 0:
-        raise GranphonError(f"{name} must be positive, got {value!r}")
-    if value < 0:
-        raise GranphonError(f"{name} must not be negative, got {value!r}: stiffnesses are >= 0")
-    return value
+    return check_positive(name, value) if positive else check_nonnegative(name, value)
 
 
 class ContactLaw:

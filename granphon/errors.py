@@ -6,8 +6,37 @@ whose message names the problem and the fix.
 
 from __future__ import annotations
 
-__all__ = ["GranphonError"]
+import math
+
+__all__ = ["GranphonError", "check_positive", "check_nonnegative"]
 
 
 class GranphonError(ValueError):
     """Bad input to granphon: the message says what is wrong and how to fix it."""
+
+
+def _as_float(name: str, value) -> float:
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise GranphonError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise GranphonError(f"{name} must be finite, got {value!r}")
+    return out
+
+
+def check_positive(name: str, value) -> float:
+    """``value`` as a float, or a :class:`GranphonError` unless it is finite and > 0.
+    ``name`` should carry the SI unit, e.g. ``"diameter (m)"``."""
+    out = _as_float(name, value)
+    if out <= 0:
+        raise GranphonError(f"{name} must be a positive finite number, got {value!r}")
+    return out
+
+
+def check_nonnegative(name: str, value) -> float:
+    """``value`` as a float, or a :class:`GranphonError` unless it is finite and >= 0."""
+    out = _as_float(name, value)
+    if out < 0:
+        raise GranphonError(f"{name} must not be negative, got {value!r}")
+    return out

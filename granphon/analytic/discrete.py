@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..contacts import LinearContact
-from ..errors import GranphonError
+from ..errors import GranphonError, check_positive
 
 __all__ = ["DiscreteFCC", "LongWave"]
 
@@ -65,16 +65,6 @@ class LongWave(NamedTuple):
     beta_R: float
 
 
-def _positive(name: str, value: float) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise GranphonError(f"{name} must be a number, got {value!r}") from None
-    if not np.isfinite(value) or value <= 0:
-        raise GranphonError(f"{name} must be positive and finite (SI units), got {value!r}")
-    return value
-
-
 @dataclass(frozen=True)
 class DiscreteFCC:
     """The paper's FCC crystal along x: closed-form dispersion of Sec. III.
@@ -101,8 +91,8 @@ class DiscreteFCC:
     g_t: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "diameter", _positive("diameter (m)", self.diameter))
-        object.__setattr__(self, "mass", _positive("mass (kg)", self.mass))
+        object.__setattr__(self, "diameter", check_positive("diameter (m)", self.diameter))
+        object.__setattr__(self, "mass", check_positive("mass (kg)", self.mass))
         law = LinearContact(self.k_n, self.k_s, self.g_b, self.g_t)  # validates stiffnesses
         for name in ("k_n", "k_s", "g_b", "g_t"):
             object.__setattr__(self, name, getattr(law, name))
@@ -112,8 +102,8 @@ class DiscreteFCC:
     def from_density(cls, diameter: float, density: float, k_n: float, k_s: float,
                      g_b: float = 0.0, g_t: float = 0.0) -> DiscreteFCC:
         """Parameters from the bead density ``rho_b`` (kg/m^3): ``m_b = pi rho_b a^3 / 6``."""
-        a = _positive("diameter (m)", diameter)
-        rho = _positive("density (kg/m^3)", density)
+        a = check_positive("diameter (m)", diameter)
+        rho = check_positive("density (kg/m^3)", density)
         return cls(a, np.pi * rho * a**3 / 6.0, k_n, k_s, g_b, g_t)
 
     @classmethod
