@@ -86,7 +86,7 @@ def test_kernel_force_equals_supercell_dynamical_matrix_at_gamma(
 def test_supercell_modes_are_crystal_modes_at_folded_wave_vectors(fixture, request):
     crystal = request.getfixturevalue(fixture)
     direction = (1, 0, 0) if fixture == "fcc_crystal" else (0, 0, 1)
-    sc = layered_supercell(crystal, 6 if fixture == "fcc_crystal" else 4, (2, 1), direction)
+    sc = layered_supercell(crystal, 8, (2, 2), direction)
     K, big = _supercell_stiffness_from_own_contacts(sc, crystal.contact)
     s = 1 / np.sqrt(sc.mass_vector.ravel())
     w2 = np.linalg.eigvalsh(s[:, None] * K * s[None, :])
@@ -134,6 +134,14 @@ def test_bad_input_raises_granphon_error(fcc_crystal, kwargs, match):
 def test_initial_state_of_wrong_shape_raises(fcc_crystal):
     with pytest.raises(gp.GranphonError, match="shape"):
         wave_propagation(fcc_crystal, InitialState(velocity=np.ones((5, 6))), **SMALL)
+
+
+def test_fcc_close_packed_stacking_needs_a_multiple_of_three_layers(paper_contact):
+    crystal = gp.GranularCrystal(gp.fcc(A, RHO, orientation="cubic"), paper_contact)
+    with pytest.raises(gp.GranphonError, match="multiple of 3"):
+        layered_supercell(crystal, 32, (2, 2), (1, 1, 1))
+    sc = layered_supercell(crystal, 33, (2, 2), (1, 1, 1))
+    assert sc.layer_spacing == pytest.approx(A * np.sqrt(2 / 3))  # close-packed planes
 
 
 def test_hcp_layers_along_an_unequal_spacing_direction_are_rejected(hcp_crystal):
@@ -300,6 +308,31 @@ def test_hcp_basal_ridges_lie_on_hcp_branches_in_the_extended_zone(hcp_crystal):
         peaks = rd.omega[q][np.isfinite(rd.omega[q])]
         assert len(peaks) >= 1
         assert np.min(np.abs(peaks[:, None] - omega[q][None]), axis=1).max() < rd.resolution
+
+
+@pytest.mark.parametrize("name, direction, n_layers", [
+    ("bcc", (1, 0, 0), 32), ("sc", (1, 1, 0), 32),
+    ("fcc_cubic", (1, 1, 1), 30),  # ABC stacking of close-packed planes: period 3
+])
+def test_ridges_of_other_lattices_and_directions_lie_on_their_branches(
+    name, direction, n_layers, paper_contact
+):
+    atoms = gp.fcc(A, RHO, orientation="cubic") if name == "fcc_cubic" else gp.lattice(name)
+    crystal = gp.GranularCrystal(atoms, paper_contact)
+    res = wave_propagation(crystal, "T", n_layers, (2, 2), 256, direction=direction)
+    rd = res.ridges(threshold=0.05)
+    k, omega = res.branches(rd.k)
+    for q in range(1, len(k)):
+        peaks = rd.omega[q][np.isfinite(rd.omega[q])]
+        assert len(peaks) >= 1
+        assert np.min(np.abs(peaks[:, None] - omega[q][None]), axis=1).max() < rd.resolution
+
+
+def test_progress_bar_run_gives_the_same_result(fcc_crystal, capsys):
+    quiet = wave_propagation(fcc_crystal, "L", 16, (2, 2), 32, progress=False)
+    loud = wave_propagation(fcc_crystal, "L", 16, (2, 2), 32, progress=True)
+    assert np.array_equal(quiet.velocity, loud.velocity)
+    assert "wave propagation" in capsys.readouterr().err
 
 
 def test_user_initial_state_per_layer_equals_builtin_kick(fcc_crystal):
