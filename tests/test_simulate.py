@@ -383,7 +383,8 @@ def test_small_amplitude_hertz_run_has_the_linear_ridges():
     assert nl.nonlinear and not lin.nonlinear
     rel = np.abs(nl.velocity - lin.velocity).max() / np.abs(lin.velocity).max()
     assert rel < 1e-3
-    np.testing.assert_allclose(nl.ridges().omega, lin.ridges().omega, atol=1.0)
+    # k = 0 carries only the uniform drift of the kick (no wave): compare k > 0
+    np.testing.assert_allclose(nl.ridges().omega[1:], lin.ridges().omega[1:], atol=1.0)
     # energy of the nonlinear run (no exact invariant): bounded like Verlet's
     assert nl.energy.drift("total") < (nl.omega_max * nl.dt) ** 2 / 4
 

@@ -164,13 +164,20 @@ class HertzKernel(LinearKernel):
             self.cscale.append(-scale * minv[b])
         self.hertz = hertz
         self.x = [np.empty((self.n_cells, len(ids))) for ids in supercell.contact_ids]
+        # x = buf_flat @ Nmat: +n_c . u_bead - n_c . u_partner(c), one product per basis
+        self.nmat = []
+        for b, ids in enumerate(supercell.contact_ids):
+            C = len(ids)
+            Nm = np.zeros((6 * (1 + C), C))
+            for c in range(C):
+                Nm[0:3, c] = self.normals[b][c]
+                Nm[6 * (1 + c):6 * (1 + c) + 3, c] = -self.normals[b][c]
+            self.nmat.append(Nm)
         self.corr = np.empty((self.n_cells, 3))
 
     def overlap_change(self, b: int, buf: np.ndarray, out: np.ndarray) -> np.ndarray:
         """``x_e = -n_e . (u_partner - u_bead)`` (m), shape (n_cells, C_b)."""
-        du = buf[:, 1:, :3] - buf[:, :1, :3]
-        np.einsum("ncj,cj->nc", du, self.normals[b], out=out)
-        np.negative(out, out=out)
+        np.matmul(buf.reshape(len(buf), -1), self.nmat[b], out=out)
         return out
 
     def correction_force(self, b: int, x: np.ndarray) -> np.ndarray:
