@@ -398,10 +398,9 @@ def _layer_average(sc: LayeredSupercell):
     if np.all(counts == per) and np.array_equal(sc.layer, np.arange(sc.n_beads) // per):
         # layers are contiguous blocks of equal size: one small product
         P = np.tile(np.eye(6), (per, 1)) / per  # (per * 6, 6)
-        L = sc.n_layers
 
-        def average(x, out):  # x (..., N, 6) -> out (..., n_layers, 6)
-            np.matmul(x.reshape(x.shape[:-2] + (L, per * 6)), P, out=out)
+        def average(x, out):  # x (..., N, 6) -> out (..., n_layers, 6), one 2D product
+            np.matmul(x.reshape(-1, per * 6), P, out=out.reshape(-1, 6))
 
         return average
     import scipy.sparse as sp

@@ -65,7 +65,7 @@ class LinearKernel:
             # Row chunks: a skinny (rows, 6 (1+C)) @ (6 (1+C), 6) product is fastest on one
             # thread (a multi-threaded BLAS loses time to synchronisation, badly so on a
             # busy machine) and a chunk of the gather buffer stays in cache.
-            rows = int(max(64, min(512, 2**18 // W.size)))
+            rows = int(max(64, min(1024, 2**19 // W.size)))
             self.chunks.append([
                 (self.index[b][i:i + rows], self.buffers[b][i:i + rows],
                  self.buffers[b][i:i + rows].reshape(-1, W.shape[0]), self.acc[b][i:i + rows])
