@@ -143,31 +143,29 @@ def _negligible(part, whole) -> bool:
 
 
 def _inversion_permutation(crystal) -> np.ndarray | None:
-    """Bead permutation of an inversion symmetry of the packing (spglib, on the
-    diameter-scaled cell), or None when the packing is not centrosymmetric."""
-    import spglib
+    """Bead permutation of an inversion symmetry ``x -> -x + t`` of the packing, or None.
 
-    from .build import _species, length_scale
+    If bead 0 goes to bead j, then ``t = x_0 + x_j``: the n candidates are tried at once
+    (beads of different diameter or density never map onto each other).
+    """
+    from .build import _species
 
-    spglib.error.OLD_ERROR_HANDLING = False
     atoms = crystal.atoms
     frac = atoms.get_scaled_positions()
-    cell = (np.asarray(atoms.cell) / length_scale(atoms), frac, _species(atoms))
-    try:
-        ops = spglib.get_symmetry(cell, symprec=1e-5)
-    except Exception:  # noqa: BLE001 - no symmetry found: no shortcut, not an error
-        return None
-    for rot, t in zip(ops["rotations"], ops["translations"], strict=True):
-        if np.array_equal(rot, -np.eye(3, dtype=int)):
-            image = -frac + t
-            diff = image[:, None, :] - frac[None, :, :]
-            diff -= np.round(diff)
-            dist = np.linalg.norm(diff @ np.asarray(atoms.cell), axis=-1)
-            perm = np.argmin(dist, axis=1)
-            scale = float(np.min(atoms.arrays["diameter"]))
-            if np.all(dist[np.arange(len(frac)), perm] < 1e-6 * scale) and \
-                    len(set(perm.tolist())) == len(perm):
-                return perm
+    species = _species(atoms)
+    cell = np.asarray(atoms.cell)
+    tol = 1e-6 * float(np.min(atoms.arrays["diameter"]))
+    t = frac[0] + frac  # (n_candidates, 3)
+    image = t[:, None, :] - frac[None, :, :]  # image of bead i under candidate c
+    diff = image[:, :, None, :] - frac[None, None, :, :]
+    diff -= np.round(diff)
+    dist = np.linalg.norm(diff @ cell, axis=-1)  # (c, i, j)
+    dist[:, species[:, None] != species[None, :]] = np.inf
+    perm = np.argmin(dist, axis=2)
+    close = np.take_along_axis(dist, perm[:, :, None], 2)[:, :, 0] < tol
+    for c in np.flatnonzero(close.all(axis=1)):
+        if len(np.unique(perm[c])) == len(frac):
+            return perm[c]
     return None
 
 
@@ -235,7 +233,7 @@ class DynamicalMatrix:
 
             def rotate(flat):  # Re(V^H M V) for rows of flattened (size, size) matrices
                 M = flat.reshape(-1, size, size)
-                return np.einsum("ai,uab,bj->uij", V.conj(), M, V).reshape(len(M), -1)
+                return (V.conj().T @ M @ V).reshape(len(M), -1)
 
             real = rotate(self._real)
             sin = rotate(1j * self._imag)
