@@ -112,7 +112,9 @@ def simulation_figures(outdir: str, n_layers: int = 200, n_samples: int = 2048) 
         result = wave_propagation(_crystal(rel), excitation, n_layers=n_layers,
                                   n_samples=n_samples, sample_dt=1e-6)
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
-        plot_simulation(result, ax=ax)
+        case = "frictional" if rel == 0 else r"$G_B = K_N a^2/10$, $G_T = K_S a^2/10$"
+        plot_simulation(result, ax=ax, title=f"FCC along x, {excitation} kick, "
+                        f"{result.supercell.n_beads} beads, {case}")
         paths.append(_save(fig, outdir, name))
     return paths
 

@@ -27,3 +27,11 @@ def test_figures_command_writes_discrete_and_continuum_figures(tmp_path):
 def test_figures_into_a_missing_directory_is_a_clear_error(tmp_path, capsys):
     assert main(["figures", "--out", str(tmp_path / "missing")]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_simulation_figures_small(tmp_path):
+    from granphon.figures import simulation_figures
+
+    paths = simulation_figures(str(tmp_path), n_layers=20, n_samples=256)
+    assert len(paths) == 4
+    assert all((tmp_path / p.split("/")[-1]).stat().st_size > 1000 for p in paths)
