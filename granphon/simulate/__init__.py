@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..contacts import HertzMindlin
-from ..errors import GranphonError
+from ..errors import GranphonError, check_positive
 from .integrate import HertzKernel, LinearKernel, max_stable_step
 from .spectral import MIN_SAMPLES, Ridges, dispersion_map, find_ridges
 from .supercell import LayeredSupercell, layered_supercell
@@ -145,16 +145,6 @@ def _check_int(name, value, minimum):
     if iv != value or iv < minimum:
         raise GranphonError(f"{name} must be an integer >= {minimum}, got {value!r}")
     return iv
-
-
-def _check_positive(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise GranphonError(f"{name} must be a positive number, got {value!r}") from None
-    if not np.isfinite(v) or v <= 0:
-        raise GranphonError(f"{name} must be a positive finite number, got {value!r}")
-    return v
 
 
 def _per_bead(arr, sc: LayeredSupercell, name: str) -> np.ndarray:
@@ -501,15 +491,15 @@ def wave_propagation(
             "samples (the paper uses 2048; the frequency resolution is "
             "2 pi / (n_samples sample_dt))"
         )
-    sample_dt = _check_positive("sample_dt (s)", sample_dt)
-    amplitude = _check_positive("amplitude (m/s)", amplitude)
+    sample_dt = check_positive("sample_dt (s)", sample_dt)
+    amplitude = check_positive("amplitude (m/s)", amplitude)
     _check_excitation(excitation)
     sc = layered_supercell(crystal, n_layers, cross_section, direction)
     omega_max = supercell_omega_max(sc)
     if dt is None:
         dt, substeps = choose_time_step(omega_max, sample_dt, n_samples, accuracy)
     else:
-        dt = _check_positive("dt (s)", dt)
+        dt = check_positive("dt (s)", dt)
         if dt * omega_max >= 2.0:
             raise GranphonError(
                 f"time step dt = {dt:.4g} s is unstable: velocity Verlet needs dt * omega_max "

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import GranphonError
+from ..errors import GranphonError, check_positive
 
 __all__ = ["dispersion_map", "find_ridges", "Ridges", "WINDOWS", "MIN_SAMPLES"]
 
@@ -37,16 +37,6 @@ def _window(n: int, window) -> np.ndarray:
     if window == "hann":
         return 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(n) / n)  # periodic Hann
     raise GranphonError(f"unknown window {window!r}: use 'hann', 'boxcar' or None")
-
-
-def _check_positive(name, value):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise GranphonError(f"{name} must be a positive number, got {value!r}") from None
-    if not np.isfinite(value) or value <= 0:
-        raise GranphonError(f"{name} must be a positive finite number, got {value!r}")
-    return value
 
 
 def _fold_power(samples: np.ndarray, window) -> np.ndarray:
@@ -119,8 +109,8 @@ def dispersion_map(samples, layer_spacing: float, sample_dt: float, window="hann
     if not np.all(np.isfinite(s)):
         raise GranphonError("samples contain NaN or infinite values: the simulation diverged or "
                             "the data are corrupt")
-    d = _check_positive("layer_spacing (m)", layer_spacing)
-    dt = _check_positive("sample_dt (s)", sample_dt)
+    d = check_positive("layer_spacing (m)", layer_spacing)
+    dt = check_positive("sample_dt (s)", sample_dt)
     P = _fold_power(s.astype(float), window)
     k = 2 * np.pi * np.arange(P.shape[1]) / (n_l * d)
     omega = 2 * np.pi * np.arange(P.shape[0]) / (n_t * dt)
