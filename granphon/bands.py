@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .build import length_scale
-from .errors import GranphonError
+from .errors import GranphonError, check_int
 
 __all__ = ["BandStructure", "band_path", "band_structure", "connect_bands", "DEFAULT_PATHS"]
 
@@ -53,12 +53,7 @@ def band_path(crystal, path="auto", npoints: int = 200):
     """
     from ase.dft.kpoints import BandPath
 
-    try:
-        npoints = int(npoints)
-    except (TypeError, ValueError):
-        raise GranphonError(f"npoints must be an integer, got {npoints!r}") from None
-    if npoints < 2:
-        raise GranphonError(f"npoints must be at least 2, got {npoints}")
+    npoints = check_int("npoints", npoints, 2)
     if isinstance(path, BandPath):
         return BandPath(crystal.atoms.cell, path.kpts, path.special_points, path.path)
     if isinstance(path, str) and path.strip().lower() == "seekpath":

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .build import length_scale
-from .errors import GranphonError
+from .errors import GranphonError, check_int
 
 __all__ = ["DensityOfStates", "density_of_states", "irreducible_mesh", "mesh_kpoints"]
 
@@ -274,12 +274,7 @@ def density_of_states(
     if method not in ("gaussian", "histogram"):
         raise GranphonError(f"unknown DOS method {method!r}: use 'gaussian' or 'histogram'")
     mesh = _mesh(mesh)
-    try:
-        npoints = int(npoints)
-    except (TypeError, ValueError):
-        raise GranphonError(f"npoints must be an integer, got {npoints!r}") from None
-    if npoints < 10:
-        raise GranphonError(f"npoints must be at least 10, got {npoints}")
+    npoints = check_int("npoints", npoints, 10)
     if symmetry:
         k, weights = irreducible_mesh(crystal, mesh)
     else:

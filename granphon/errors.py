@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["GranphonError", "check_positive", "check_nonnegative"]
+__all__ = ["GranphonError", "check_positive", "check_nonnegative", "check_int"]
 
 
 class GranphonError(ValueError):
@@ -39,4 +39,15 @@ def check_nonnegative(name: str, value) -> float:
     out = _as_float(name, value)
     if out < 0:
         raise GranphonError(f"{name} must not be negative, got {value!r}")
+    return out
+
+
+def check_int(name: str, value, minimum: int) -> int:
+    """``value`` as an int, or a :class:`GranphonError` unless it is an integer >= minimum."""
+    try:
+        out = int(value)
+    except (TypeError, ValueError, OverflowError):
+        raise GranphonError(f"{name} must be an integer >= {minimum}, got {value!r}") from None
+    if out != value or out < minimum:
+        raise GranphonError(f"{name} must be an integer >= {minimum}, got {value!r}")
     return out

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .dynamics import as_kpoints
-from .errors import GranphonError
+from .errors import GranphonError, check_int
 
 __all__ = [
     "group_velocity",
@@ -335,12 +335,7 @@ def slowness_surface(crystal, plane="xy", npoints: int = 361) -> SlownessSurface
     -------
     SlownessSurface
     """
-    try:
-        npoints = int(npoints)
-    except (TypeError, ValueError):
-        raise GranphonError(f"npoints must be an integer, got {npoints!r}") from None
-    if npoints < 3:
-        raise GranphonError(f"npoints must be at least 3, got {npoints}")
+    npoints = check_int("npoints", npoints, 3)
     if isinstance(plane, str):
         if plane not in _PLANES:
             raise GranphonError(f"unknown plane {plane!r}: use 'xy', 'xz', 'yz' or a normal vector")

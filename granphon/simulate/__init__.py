@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..contacts import HertzMindlin
-from ..errors import GranphonError, check_positive
+from ..errors import GranphonError, check_int, check_positive
 from .integrate import HertzKernel, LinearKernel, max_stable_step
 from .spectral import MIN_SAMPLES, Ridges, dispersion_map, find_ridges
 from .supercell import LayeredSupercell, layered_supercell
@@ -135,16 +135,6 @@ def choose_time_step(omega_max: float, sample_dt: float, n_samples: int,
         if shift <= tol:
             return dt, n
         n += 1
-
-
-def _check_int(name, value, minimum):
-    try:
-        iv = int(value)
-    except (TypeError, ValueError):
-        raise GranphonError(f"{name} must be an integer >= {minimum}, got {value!r}") from None
-    if iv != value or iv < minimum:
-        raise GranphonError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return iv
 
 
 def _per_bead(arr, sc: LayeredSupercell, name: str) -> np.ndarray:
@@ -484,7 +474,7 @@ def wave_propagation(
     """
     import time as _time
 
-    n_samples = _check_int("n_samples", n_samples, 1)
+    n_samples = check_int("n_samples", n_samples, 1)
     if n_samples < MIN_SAMPLES:
         raise GranphonError(
             f"n_samples = {n_samples} is too few for an FFT: record at least {MIN_SAMPLES} "
