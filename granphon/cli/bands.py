@@ -19,7 +19,7 @@ class Command:
 
     @staticmethod
     def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments
+        from granphon.cli.common import add_crystal_arguments, add_output_arguments
 
         add_crystal_arguments(parser)
         p = parser.add_argument_group("path and output")
@@ -38,13 +38,8 @@ class Command:
         p.add_argument("--color-by", default="character", choices=["character", "label", "none"],
                        help="colour the bands by rotational fraction, by the paper's labels "
                        "(L, TR, RT, R), or not at all")
-        p.add_argument("--out", default="bands.png",
-                       help="figure file (.png, .pdf or .svg)")
-        p.add_argument("--data", default=None,
-                       help="also write the bands as .csv (distance, k, frequency columns, SI) "
-                       "or .json")
-        p.add_argument("--force", action="store_true", dest="overwrite",
-                       help="overwrite existing output files")
+        add_output_arguments(p, "bands.png", "also write the bands as .csv (distance, k, "
+                             "frequency columns, SI) or .json")
 
     @staticmethod
     def run(args) -> int:
@@ -54,12 +49,10 @@ class Command:
         import matplotlib.pyplot as plt
 
         from granphon.bands import DEFAULT_PATHS
-        from granphon.cli.common import check_output, crystal_from_args, save_figure
+        from granphon.cli.common import check_outputs, crystal_from_args, save_figure
         from granphon.plotting import plot_bands
 
-        check_output(args.out, args.overwrite, ("png", "pdf", "svg"))
-        if args.data:
-            check_output(args.data, args.overwrite, ("csv", "json"))
+        check_outputs(args, ("csv", "json"))
         crystal = crystal_from_args(args)
         path = args.path or DEFAULT_PATHS.get(args.lattice.lower(), "auto")
         bs = crystal.band_structure(path, args.points)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import os
 
-__all__ = ["add_crystal_arguments", "crystal_from_args", "check_output", "save_figure"]
+__all__ = ["add_crystal_arguments", "add_output_arguments", "check_outputs", "crystal_from_args",
+           "check_output", "save_figure"]
 
 
 def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str = "fcc") -> None:
@@ -84,6 +85,24 @@ def crystal_from_args(args):
     g_b = args.g_b if args.g_b is not None else (args.g_b_rel or 0.0) * base.k_n * a**2
     g_t = args.g_t if args.g_t is not None else (args.g_t_rel or 0.0) * base.k_s * a**2
     return GranularCrystal(atoms, LinearContact(base.k_n, base.k_s, g_b, g_t))
+
+
+FIGURE_SUFFIXES = ("png", "pdf", "svg")
+
+
+def add_output_arguments(group, out_default: str, data_help: str) -> None:
+    """``--out`` (a figure), ``--data`` (described by ``data_help``) and ``--force``."""
+    group.add_argument("--out", default=out_default, help="figure file (.png, .pdf or .svg)")
+    group.add_argument("--data", default=None, help=data_help)
+    group.add_argument("--force", action="store_true", dest="overwrite",
+                       help="overwrite existing output files")
+
+
+def check_outputs(args, data_suffixes) -> None:
+    """Check ``args.out`` and ``args.data`` (see :func:`add_output_arguments`) before work."""
+    check_output(args.out, args.overwrite, FIGURE_SUFFIXES)
+    if args.data:
+        check_output(args.data, args.overwrite, data_suffixes)
 
 
 def check_output(path: str, force: bool = False, suffixes=None) -> str:

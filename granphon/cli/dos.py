@@ -17,7 +17,7 @@ class Command:
 
     @staticmethod
     def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments
+        from granphon.cli.common import add_crystal_arguments, add_output_arguments
 
         add_crystal_arguments(parser)
         p = parser.add_argument_group("mesh and output")
@@ -33,16 +33,13 @@ class Command:
                        "the lattice's default path)")
         p.add_argument("--no-symmetry", action="store_true",
                        help="diagonalise the full mesh instead of the irreducible points")
-        p.add_argument("--out", default="dos.png", help="figure file (.png, .pdf or .svg)")
-        p.add_argument("--data", default=None,
-                       help="also write the DOS as CSV (omega in rad/s, f in Hz, DOS per Hz)")
+        add_output_arguments(p, "dos.png", "also write the DOS as CSV (omega in rad/s, f in Hz, "
+                             "DOS per Hz)")
         p.add_argument("--slowness", default=None,
                        help="also plot the acoustic slowness curves and wave surface to this "
                        "figure file")
         p.add_argument("--plane", default="xy", choices=["xy", "xz", "yz"],
                        help="plane of directions for --slowness")
-        p.add_argument("--force", action="store_true", dest="overwrite",
-                       help="overwrite existing output files")
 
     @staticmethod
     def run(args) -> int:
@@ -52,16 +49,20 @@ class Command:
         import matplotlib.pyplot as plt
         import numpy as np
 
-        from granphon.cli.common import check_output, crystal_from_args, save_figure
+        from granphon.cli.common import (
+            FIGURE_SUFFIXES,
+            check_output,
+            check_outputs,
+            crystal_from_args,
+            save_figure,
+        )
         from granphon.dos import density_of_states
         from granphon.errors import GranphonError
         from granphon.plotting.dos import plot_dos, plot_slowness
 
-        check_output(args.out, args.overwrite, ("png", "pdf", "svg"))
-        if args.data:
-            check_output(args.data, args.overwrite, ("csv",))
+        check_outputs(args, ("csv",))
         if args.slowness:
-            check_output(args.slowness, args.overwrite, ("png", "pdf", "svg"))
+            check_output(args.slowness, args.overwrite, FIGURE_SUFFIXES)
         if len(args.mesh) not in (1, 3):
             raise GranphonError(f"--mesh takes one or three integers, got {args.mesh}")
         mesh = args.mesh * 3 if len(args.mesh) == 1 else args.mesh

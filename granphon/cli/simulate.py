@@ -19,7 +19,7 @@ class Command:
 
     @staticmethod
     def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments
+        from granphon.cli.common import add_crystal_arguments, add_output_arguments
 
         add_crystal_arguments(parser)
         s = parser.add_argument_group("simulation")
@@ -53,12 +53,8 @@ class Command:
                        help="wave-number axis: rad/m or k d / pi (d the layer spacing)")
         o.add_argument("--dynamic-range", type=float, default=4.0,
                        help="decades of FFT magnitude shown")
-        o.add_argument("--out", default="map.png", help="figure file (.png, .pdf or .svg)")
-        o.add_argument("--data", default=None,
-                       help="also write the map as .npz (k in rad/m, omega in rad/s, "
-                       "magnitude)")
-        o.add_argument("--force", action="store_true", dest="overwrite",
-                       help="overwrite existing output files")
+        add_output_arguments(o, "map.png", "also write the map as .npz (k in rad/m, omega in "
+                             "rad/s, magnitude)")
         o.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
     @staticmethod
@@ -70,13 +66,11 @@ class Command:
         import numpy as np
 
         from granphon import HertzMindlin
-        from granphon.cli.common import check_output, crystal_from_args, save_figure
+        from granphon.cli.common import check_outputs, crystal_from_args, save_figure
         from granphon.plotting.maps import plot_simulation
         from granphon.simulate import wave_propagation
 
-        check_output(args.out, args.overwrite, ("png", "pdf", "svg"))
-        if args.data:
-            check_output(args.data, args.overwrite, ("npz",))
+        check_outputs(args, ("npz",))
         crystal = crystal_from_args(args)
         nonlinear = False
         if args.nonlinear:
