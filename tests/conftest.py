@@ -8,12 +8,15 @@ import granphon as gp  # noqa: E402
 
 A = 2e-3  # paper's bead diameter (m)
 RHO = 2000.0  # paper's glass density (kg/m^3)
+#: The paper's linearised glass contact (Sec. IV): k_n = 2.051e5 N/m, k_s = 1.689e5 N/m.
+PAPER_LAW = gp.HertzMindlin(69e9, 0.3, 2e-3).linearize(A)
+KN, KS = PAPER_LAW.k_n, PAPER_LAW.k_s
 
 
 @pytest.fixture(scope="session")
 def paper_contact():
     """The paper's linearised glass contact, frictional (k_n, k_s from Hertz-Mindlin)."""
-    return gp.HertzMindlin(69e9, 0.3, 2e-3).linearize(A)
+    return PAPER_LAW
 
 
 @pytest.fixture(scope="session")

@@ -9,6 +9,7 @@ branch is the one connected (by eigenvector overlap) to the translational mode a
 
 import numpy as np
 import pytest
+from conftest import KN, KS, RHO, A
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -16,10 +17,7 @@ import granphon
 from granphon import GranphonError, GranularCrystal, LinearContact, fcc
 from granphon.analytic.discrete import DiscreteFCC
 
-A = 2e-3  # paper's bead diameter (m)
-RHO = 2000.0  # kg/m^3
 KX_X = np.pi * np.sqrt(2) / A  # X point, kappa = pi/2 (rad/m)
-KN, KS = granphon.paper_glass().linearize(A).k_n, granphon.paper_glass().linearize(A).k_s
 
 #: The paper's three cases: frictional, Fig. figdiscretedispersionCOH (a) and (b).
 CASES = {

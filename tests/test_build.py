@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 from ase import Atoms
+from conftest import RHO, A
 
 import granphon as gp
 from granphon.build import bead_inertia, bead_mass, make_packing
-
-A, RHO = 2e-3, 2000.0
 
 
 @pytest.mark.parametrize(

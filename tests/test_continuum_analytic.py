@@ -3,6 +3,7 @@ solver: which printed forms hold and which carry typos (see docs/paper-notes.md)
 
 import numpy as np
 import pytest
+from conftest import KN, KS, RHO, A
 
 import granphon as gp
 from granphon.analytic.continuum import (
@@ -13,9 +14,7 @@ from granphon.analytic.continuum import (
 )
 from granphon.continuum import Cosserat, EnhancedMicropolar
 
-A, RHO_B = 2e-3, 2000.0
-LAW = gp.HertzMindlin(69e9, 0.3, 2e-3).linearize(A)
-KN, KS = LAW.k_n, LAW.k_s
+RHO_B = RHO
 GB, GT = KN * A**2 / 10, KS * A**2 / 10
 PR = np.pi * RHO_B
 

@@ -4,6 +4,7 @@ import warnings
 
 import numpy as np
 import pytest
+from conftest import KN, KS, PAPER_LAW, RHO, A
 
 import granphon as gp
 from granphon.analytic.continuum import (
@@ -25,9 +26,8 @@ from granphon.continuum import (
     tensors,
 )
 
-A, RHO_B = 2e-3, 2000.0
-LAW = gp.HertzMindlin(69e9, 0.3, 2e-3).linearize(A)
-KN, KS = LAW.k_n, LAW.k_s
+RHO_B = RHO
+LAW = PAPER_LAW
 CASES = {"frictional": (0.0, 0.0), "rolling": (KN * A**2 / 10, KS * A**2 / 10),
          "stiff-rolling": (KN * A**2, KS * A**2)}
 

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import A
 
 import granphon
 from granphon import GranphonError, GranularCrystal
 from granphon.dos import density_of_states, irreducible_mesh, mesh_kpoints
-
-A = 2e-3
 
 
 @pytest.fixture(scope="module")

@@ -16,13 +16,13 @@ import sys
 import numpy as np
 import pytest
 from ase import Atoms
+from conftest import A
 
 import granphon
 from granphon import GranphonError, LinearContact, lammps
 from granphon.crystal import GranularCrystal, contact_blocks
 from granphon.simulate import find_ridges
 
-A = 2e-3  # bead diameter of the paper's crystal, m
 HAVE_LAMMPS = lammps.lammps_available()
 needs_lammps = pytest.mark.skipif(
     not HAVE_LAMMPS, reason='LAMMPS extra not installed (pip install "granphon[lammps]")'

@@ -12,6 +12,7 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import A
 
 import granphon
 from granphon import GranphonError, GranularCrystal
@@ -27,8 +28,6 @@ from granphon.io.phonopy import (
     write_band_yaml,
 )
 from granphon.velocity import group_velocity
-
-A = 2e-3
 
 
 @pytest.fixture(scope="module")

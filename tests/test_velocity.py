@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import A
 
 import granphon
 from granphon import GranphonError, GranularCrystal
@@ -15,8 +16,6 @@ from granphon.velocity import (
     slowness_surface,
     sound_speeds,
 )
-
-A = 2e-3
 
 
 @pytest.fixture(scope="module")
