@@ -21,10 +21,6 @@ from .errors import GranphonError, check_nonnegative, check_positive
 __all__ = ["ContactLaw", "LinearContact", "HertzMindlin"]
 
 
-def _check(name: str, value: float, positive: bool = False) -> float:
-    return check_positive(name, value) if positive else check_nonnegative(name, value)
-
-
 class ContactLaw:
     """Base class: a law that gives the four stiffnesses of each contact."""
 
@@ -60,10 +56,10 @@ class LinearContact(ContactLaw):
     g_t: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "k_n", _check("k_n", self.k_n, positive=True))
-        object.__setattr__(self, "k_s", _check("k_s", self.k_s))
-        object.__setattr__(self, "g_b", _check("g_b", self.g_b))
-        object.__setattr__(self, "g_t", _check("g_t", self.g_t))
+        object.__setattr__(self, "k_n", check_positive("k_n", self.k_n))
+        object.__setattr__(self, "k_s", check_nonnegative("k_s", self.k_s))
+        object.__setattr__(self, "g_b", check_nonnegative("g_b", self.g_b))
+        object.__setattr__(self, "g_t", check_nonnegative("g_t", self.g_t))
 
     def stiffness(self, r_i, r_j):
         shape = np.broadcast(np.asarray(r_i), np.asarray(r_j)).shape
@@ -117,7 +113,7 @@ class HertzMindlin(ContactLaw):
     g_t: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "young", _check("young (Pa)", self.young, positive=True))
+        object.__setattr__(self, "young", check_positive("young (Pa)", self.young))
         try:
             nu = float(self.poisson)
         except (TypeError, ValueError):
@@ -128,10 +124,10 @@ class HertzMindlin(ContactLaw):
             )
         object.__setattr__(self, "poisson", nu)
         object.__setattr__(
-            self, "normal_force", _check("normal_force (N)", self.normal_force, positive=True)
+            self, "normal_force", check_positive("normal_force (N)", self.normal_force)
         )
-        object.__setattr__(self, "g_b", _check("g_b", self.g_b))
-        object.__setattr__(self, "g_t", _check("g_t", self.g_t))
+        object.__setattr__(self, "g_b", check_nonnegative("g_b", self.g_b))
+        object.__setattr__(self, "g_t", check_nonnegative("g_t", self.g_t))
 
     @property
     def effective_modulus(self) -> float:
@@ -160,14 +156,14 @@ class HertzMindlin(ContactLaw):
 
     def linearize(self, diameter: float) -> LinearContact:
         """The :class:`LinearContact` of two equal beads of ``diameter`` (m)."""
-        r = _check("diameter", diameter, positive=True) / 2
+        r = check_positive("diameter", diameter) / 2
         k_n, k_s, g_b, g_t = (float(v) for v in self.stiffness(r, r))
         return LinearContact(k_n, k_s, g_b, g_t)
 
     def overlap(self, diameter: float, other_diameter: float | None = None) -> float:
         """Static overlap ``delta_0`` (m) of two beads of the given diameters (m)."""
-        d1 = _check("diameter", diameter, positive=True)
-        d2 = d1 if other_diameter is None else _check("diameter", other_diameter, positive=True)
+        d1 = check_positive("diameter", diameter)
+        d2 = d1 if other_diameter is None else check_positive("diameter", other_diameter)
         r_eff = float(self.effective_radius(d1 / 2, d2 / 2))
         return (3.0 * self.normal_force / (4.0 * self.effective_modulus * np.sqrt(r_eff))) ** (
             2.0 / 3.0

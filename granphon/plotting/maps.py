@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import GranphonError
+from ..simulate.spectral import as_map
 from .bands import frequency_axis
 
 __all__ = ["plot_dispersion_map", "plot_simulation", "overlay_branches", "K_UNITS"]
@@ -73,14 +74,7 @@ def plot_dispersion_map(
     import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
 
-    mag = np.asarray(magnitude, float)
-    k = np.asarray(k, float)
-    omega = np.asarray(omega, float)
-    if mag.shape != (len(omega), len(k)):
-        raise GranphonError(
-            f"magnitude must have shape (len(omega), len(k)) = {(len(omega), len(k))}, got "
-            f"{mag.shape}"
-        )
+    k, omega, mag = as_map(k, omega, magnitude)
     if not dynamic_range > 0:
         raise GranphonError(f"dynamic_range must be a positive number of decades, got "
                             f"{dynamic_range!r}")

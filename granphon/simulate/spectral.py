@@ -21,7 +21,21 @@ import numpy as np
 
 from ..errors import GranphonError, check_positive
 
-__all__ = ["dispersion_map", "find_ridges", "Ridges", "WINDOWS", "MIN_SAMPLES"]
+__all__ = ["dispersion_map", "find_ridges", "as_map", "Ridges", "WINDOWS", "MIN_SAMPLES"]
+
+
+def as_map(k, omega, magnitude):
+    """Validate a dispersion map: ``k`` (n_k,) rad/m, ``omega`` (n_w,) rad/s and
+    ``magnitude`` (n_w, n_k) as float arrays, or a :class:`GranphonError`."""
+    k = np.asarray(k, float)
+    omega = np.asarray(omega, float)
+    mag = np.asarray(magnitude, float)
+    if mag.shape != (len(omega), len(k)):
+        raise GranphonError(
+            f"magnitude must have shape (len(omega), len(k)) = {(len(omega), len(k))}, got "
+            f"{mag.shape}"
+        )
+    return k, omega, mag
 
 #: Time windows applied before the FFT (``None`` or ``"boxcar"``: no window).
 WINDOWS = ("hann", "boxcar", None)
@@ -183,14 +197,7 @@ def find_ridges(k, omega, magnitude, threshold: float = 0.02, max_peaks: int = 6
     -------
     Ridges
     """
-    k = np.asarray(k, float)
-    omega = np.asarray(omega, float)
-    mag = np.asarray(magnitude, float)
-    if mag.shape != (len(omega), len(k)):
-        raise GranphonError(
-            f"magnitude must have shape (len(omega), len(k)) = {(len(omega), len(k))}, got "
-            f"{mag.shape}"
-        )
+    k, omega, mag = as_map(k, omega, magnitude)
     if not 0 < threshold < 1:
         raise GranphonError(f"threshold must lie in (0, 1), got {threshold!r}")
     dw = float(omega[1] - omega[0])
