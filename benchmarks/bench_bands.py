@@ -54,13 +54,18 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--nk", type=int, default=100_000)
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--memory", action="store_true",
-                        help="also measure the peak memory of omega for 10^6 k-points (FCC)")
+    parser.add_argument(
+        "--memory",
+        action="store_true",
+        help="also measure the peak memory of omega for 10^6 k-points (FCC)",
+    )
     args = parser.parse_args()
     contact = gp.paper_glass().linearize(2e-3)
     print(f"omega(k) for {args.nk} random k-points, best of {args.repeat}")
-    print(f"{'lattice':8s} {'granphon':>10s} {'eigvalsh':>10s} {'ratio':>7s} "
-          f"{'phonopy':>10s} {'phonopy/granphon':>17s}")
+    print(
+        f"{'lattice':8s} {'granphon':>10s} {'eigvalsh':>10s} {'ratio':>7s} "
+        f"{'phonopy':>10s} {'phonopy/granphon':>17s}"
+    )
     for name, atoms in (("fcc", gp.fcc()), ("hcp", gp.hcp())):
         crystal = gp.GranularCrystal(atoms, contact)
         k = random_k(crystal, args.nk)
@@ -83,9 +88,11 @@ def main():
         w = crystal.omega(k)
         peak = tracemalloc.get_traced_memory()[1] - base
         tracemalloc.stop()
-        print(f"10^6 k-points (FCC): peak extra memory {peak / 2**20:.0f} MiB "
-              f"(result alone {w.nbytes / 2**20:.0f} MiB; full D would be "
-              f"{len(k) * 36 * 16 / 2**20:.0f} MiB)")
+        print(
+            f"10^6 k-points (FCC): peak extra memory {peak / 2**20:.0f} MiB "
+            f"(result alone {w.nbytes / 2**20:.0f} MiB; full D would be "
+            f"{len(k) * 36 * 16 / 2**20:.0f} MiB)"
+        )
 
 
 if __name__ == "__main__":

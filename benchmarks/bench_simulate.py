@@ -45,8 +45,9 @@ def sparse_stiffness(sc):
         cols.append(C.ravel())
         vals.append(V.ravel())
     n = 6 * sc.n_beads
-    K = sp.coo_array((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                     shape=(n, n)).tocsr()
+    K = sp.coo_array(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+    ).tocsr()
     K.sum_duplicates()
     return K
 
@@ -57,8 +58,10 @@ def sparse_verlet(sc, q0, v0, dt, substeps, n_samples):
 
     K = sparse_stiffness(sc)
     minv = 1.0 / sc.mass_vector.ravel()
-    L = sp.csr_array((1.0 / sc.beads_per_layer[sc.layer], (sc.layer, np.arange(sc.n_beads))),
-                     shape=(sc.n_layers, sc.n_beads))
+    L = sp.csr_array(
+        (1.0 / sc.beads_per_layer[sc.layer], (sc.layer, np.arange(sc.n_beads))),
+        shape=(sc.n_layers, sc.n_beads),
+    )
     q = q0.ravel().copy()
     v = v0.ravel().copy()
     a = -(K @ q) * minv
@@ -132,20 +135,27 @@ def lammps_run(sc, q0, v0, dt, steps, overlap=1e-8):
         for lo, name in zip(box.tolist(), "xyz", strict=True):
             f.write(f"0 {lo!r} {name}lo {name}hi\n")
         f.write("\nAtoms # sphere\n\n")
-        for i, (x, di, ri) in enumerate(zip(pos.tolist(), d.tolist(), rho.tolist(),
-                                            strict=True)):
+        for i, (x, di, ri) in enumerate(zip(pos.tolist(), d.tolist(), rho.tolist(), strict=True)):
             f.write(f"{i + 1} 1 {di!r} {ri!r} {x[0]!r} {x[1]!r} {x[2]!r}\n")
         f.write("\nVelocities\n\n")
         for i, v in enumerate(v0.tolist()):
             f.write(f"{i + 1} " + " ".join(repr(x) for x in v) + "\n")
     try:
         for line in [
-            "units si", "atom_style sphere", "atom_modify map array sort 0 0.0",
-            "boundary p p p", "comm_modify vel yes", f"read_data {path}",
+            "units si",
+            "atom_style sphere",
+            "atom_modify map array sort 0 0.0",
+            "boundary p p p",
+            "comm_modify vel yes",
+            f"read_data {path}",
             f"pair_style gran/hooke/history {c.k_n!r} {c.k_s!r} 0.0 0.0 1.0e4 0",
-            "pair_coeff * *", f"neighbor {0.05 * float(cr.diameter.min())!r} bin",
-            "neigh_modify delay 0 every 1000 check yes", f"timestep {dt!r}",
-            "fix 1 all nve/sphere", "thermo 0", "run 0",
+            "pair_coeff * *",
+            f"neighbor {0.05 * float(cr.diameter.min())!r} bin",
+            "neigh_modify delay 0 every 1000 check yes",
+            f"timestep {dt!r}",
+            "fix 1 all nve/sphere",
+            "thermo 0",
+            "run 0",
         ]:
             lmp.command(line)
         t0 = time.perf_counter()
@@ -153,8 +163,10 @@ def lammps_run(sc, q0, v0, dt, steps, overlap=1e-8):
         elapsed = time.perf_counter() - t0
         n = lmp.extract_global("nlocal")
         order = np.argsort(lmp.numpy.extract_atom("id")[:n])
-        v = np.concatenate([lmp.numpy.extract_atom("v")[:n][order],
-                            lmp.numpy.extract_atom("omega")[:n][order]], axis=1)
+        v = np.concatenate(
+            [lmp.numpy.extract_atom("v")[:n][order], lmp.numpy.extract_atom("omega")[:n][order]],
+            axis=1,
+        )
     finally:
         lmp.close()
         os.unlink(path)
@@ -168,11 +180,13 @@ def try_lammps(sc, q0, v0, dt, steps, bead_steps, ours, granphon_time):
         return f"LAMMPS    : skipped ({type(exc).__name__}: {exc})"
     dv = np.abs(v[:, :3] - ours[:, :3]).max() / np.abs(ours[:, :3]).max()
     dw = np.abs(v[:, 3:] - ours[:, 3:]).max() / np.abs(ours[:, 3:]).max()
-    return (f"LAMMPS    : gran/hooke/history + nve/sphere, 1 rank{note}: {elapsed:7.2f} s wall "
-            f"({bead_steps / elapsed:.3g} bead-steps/s); granphon is "
-            f"{elapsed / granphon_time:.2f}x faster; final velocities differ by {dv:.1e}, "
-            f"angular velocities by {dw:.1e} (relative; LAMMPS's contacts are pre-compressed "
-            "Hooke springs)")
+    return (
+        f"LAMMPS    : gran/hooke/history + nve/sphere, 1 rank{note}: {elapsed:7.2f} s wall "
+        f"({bead_steps / elapsed:.3g} bead-steps/s); granphon is "
+        f"{elapsed / granphon_time:.2f}x faster; final velocities differ by {dv:.1e}, "
+        f"angular velocities by {dw:.1e} (relative; LAMMPS's contacts are pre-compressed "
+        "Hooke springs)"
+    )
 
 
 _DOF = {"L": 0, "T": 1, "R": 3}
@@ -188,12 +202,16 @@ def ridge_agreement(n_layers=200, cross_section=(4, 4), n_samples=2048):
     base = granphon.paper_crystal()
     a = float(base.diameter[0])
     c = base.contact
-    cases = [("frictional", base), ("rolling/twisting (G_B = K_N a^2/10, G_T = K_S a^2/10)",
-             granphon.paper_crystal(g_b=c.k_n * a**2 / 10, g_t=c.k_s * a**2 / 10))]
+    cases = [
+        ("frictional", base),
+        (
+            "rolling/twisting (G_B = K_N a^2/10, G_T = K_S a^2/10)",
+            granphon.paper_crystal(g_b=c.k_n * a**2 / 10, g_t=c.k_s * a**2 / 10),
+        ),
+    ]
     for name, crystal in cases:
         for exc in "LTR":
-            res = wave_propagation(crystal, exc, n_layers, cross_section, n_samples,
-                                   progress=False)
+            res = wave_propagation(crystal, exc, n_layers, cross_section, n_samples, progress=False)
             rd = res.ridges(threshold=0.05)
             modes = crystal.modes(rd.k[:, None] * x, direction=x)
             weight = np.abs(modes.eigenvectors[:, _DOF[exc], :]) ** 2
@@ -206,16 +224,20 @@ def ridge_agreement(n_layers=200, cross_section=(4, 4), n_samples=2048):
                 if len(want) > 1 and np.min(np.diff(want)) < 8 * rd.resolution:
                     continue
                 checked += 1
-                for key, arr, ref in (("refined", rd.omega, modes.omega),
-                                      ("bin", rd.bin_omega, modes.omega),
-                                      ("verlet", rd.omega, shifted)):
+                for key, arr, ref in (
+                    ("refined", rd.omega, modes.omega),
+                    ("bin", rd.bin_omega, modes.omega),
+                    ("verlet", rd.omega, shifted),
+                ):
                     p = arr[q][np.isfinite(arr[q])]
                     d1 = np.min(np.abs(p[:, None] - ref[q][None]), axis=1).max()
                     worst[key] = max(worst[key], d1 / rd.resolution)
-            print(f"{name:55s} {exc}: {checked}/{len(rd.k) - 1} k, ridges per k "
-                  f"{np.mean(rd.count[1:]):.2f}; max |ridge - branch| {worst['refined']:.3f} "
-                  f"bin (raw FFT bin {worst['bin']:.3f}); vs Verlet-shifted branches "
-                  f"{worst['verlet']:.3f} bin (bin = {rd.resolution:.0f} rad/s)")
+            print(
+                f"{name:55s} {exc}: {checked}/{len(rd.k) - 1} k, ridges per k "
+                f"{np.mean(rd.count[1:]):.2f}; max |ridge - branch| {worst['refined']:.3f} "
+                f"bin (raw FFT bin {worst['bin']:.3f}); vs Verlet-shifted branches "
+                f"{worst['verlet']:.3f} bin (bin = {rd.resolution:.0f} rad/s)"
+            )
 
 
 def main(argv=None):
@@ -228,38 +250,58 @@ def main(argv=None):
     p.add_argument("--samples", type=int, default=2048)
     p.add_argument("--sample-dt", type=float, default=1e-6, help="s")
     p.add_argument("--excitation", default="T")
-    p.add_argument("--agreement", action="store_true",
-                   help="also print the ridge-vs-branch agreement of the six paper runs")
+    p.add_argument(
+        "--agreement",
+        action="store_true",
+        help="also print the ridge-vs-branch agreement of the six paper runs",
+    )
     args = p.parse_args(argv)
 
     crystal = granphon.paper_crystal()
     t0, c0 = time.perf_counter(), time.process_time()
-    res = wave_propagation(crystal, args.excitation, args.layers, tuple(args.cross_section),
-                           args.samples, args.sample_dt, progress=False)
+    res = wave_propagation(
+        crystal,
+        args.excitation,
+        args.layers,
+        tuple(args.cross_section),
+        args.samples,
+        args.sample_dt,
+        progress=False,
+    )
     total, cpu = time.perf_counter() - t0, time.process_time() - c0
     sc = res.supercell
     steps = (args.samples - 1) * res.substeps
     bead_steps = sc.n_beads * steps
-    print(f"system: paper FCC, {sc.n_beads} beads ({sc.n_layers} layers x "
-          f"{sc.beads_per_layer[0]} beads), {args.samples} samples every {args.sample_dt:g} s, "
-          f"dt = {res.dt:.4g} s ({res.substeps} steps/sample, dt*omega_max = "
-          f"{res.dt * res.omega_max:.3f}), {steps} steps = {bead_steps:.3g} bead-steps")
-    print(f"granphon  : integration {res.elapsed:7.2f} s wall ({bead_steps / res.elapsed:.3g} "
-          f"bead-steps/s); whole call incl. setup {total:.2f} s wall, {cpu:.2f} s CPU")
+    print(
+        f"system: paper FCC, {sc.n_beads} beads ({sc.n_layers} layers x "
+        f"{sc.beads_per_layer[0]} beads), {args.samples} samples every {args.sample_dt:g} s, "
+        f"dt = {res.dt:.4g} s ({res.substeps} steps/sample, dt*omega_max = "
+        f"{res.dt * res.omega_max:.3f}), {steps} steps = {bead_steps:.3g} bead-steps"
+    )
+    print(
+        f"granphon  : integration {res.elapsed:7.2f} s wall ({bead_steps / res.elapsed:.3g} "
+        f"bead-steps/s); whole call incl. setup {total:.2f} s wall, {cpu:.2f} s CPU"
+    )
 
     # the same initial state as wave_propagation's default amplitude
     q0, v0 = initial_state(args.excitation, sc, 1e-5, None, res.omega_max)
     qb, vb, recb, tb, cb, nnz = sparse_verlet(sc, q0, v0, res.dt, res.substeps, args.samples)
-    print(f"baseline  : scipy.sparse CSR velocity Verlet ({nnz} non-zeros) {tb:7.2f} s wall "
-          f"({bead_steps / tb:.3g} bead-steps/s), {cb:.2f} s CPU")
-    print(f"speed-up  : {tb / res.elapsed:.2f}x wall-clock integration "
-          f"({cb / cpu:.2f}x in CPU time, granphon's whole call against the baseline loop)")
+    print(
+        f"baseline  : scipy.sparse CSR velocity Verlet ({nnz} non-zeros) {tb:7.2f} s wall "
+        f"({bead_steps / tb:.3g} bead-steps/s), {cb:.2f} s CPU"
+    )
+    print(
+        f"speed-up  : {tb / res.elapsed:.2f}x wall-clock integration "
+        f"({cb / cpu:.2f}x in CPU time, granphon's whole call against the baseline loop)"
+    )
     dq = np.max(np.abs(qb - res.final_displacement)) / np.max(np.abs(qb))
     dv = np.max(np.abs(recb[:, :, :3] - res.velocity)) / np.max(np.abs(recb[:, :, :3]))
     print(f"agreement : final state max rel. difference {dq:.2e}, layer velocities {dv:.2e}")
-    print(f"energy    : leapfrog invariant drift {res.energy.drift('shadow'):.1e}, synchronous "
-          f"total energy {res.energy.drift('total'):.1e} (bound (omega_max dt)^2/4 = "
-          f"{(res.omega_max * res.dt) ** 2 / 4:.1e})")
+    print(
+        f"energy    : leapfrog invariant drift {res.energy.drift('shadow'):.1e}, synchronous "
+        f"total energy {res.energy.drift('total'):.1e} (bound (omega_max dt)^2/4 = "
+        f"{(res.omega_max * res.dt) ** 2 / 4:.1e})"
+    )
     print(try_lammps(sc, q0, v0, res.dt, steps, bead_steps, res.final_velocity, res.elapsed))
     if args.agreement:
         ridge_agreement(args.layers, tuple(args.cross_section), args.samples)

@@ -13,7 +13,7 @@ from ase import Atoms
 import granphon as gp
 
 d_big, d_small, density = 2.4e-3, 1.6e-3, 2500.0
-a = (d_big + d_small) / 2                      # centre distance of touching beads (m)
+a = (d_big + d_small) / 2  # centre distance of touching beads (m)
 cell = a * np.array([[0, 1, 1], [1, 0, 1], [1, 1, 0]])
 atoms = Atoms("NaCl", positions=[[0, 0, 0], [a, 0, 0]], cell=cell, pbc=True)
 packing = gp.make_packing(atoms, diameter=[d_big, d_small], density=density)

@@ -15,7 +15,7 @@ law = gp.HertzMindlin(69e9, 0.3, 2e-3).linearize(2e-3)
 crystal = gp.GranularCrystal(gp.hcp(2e-3, 2000.0), law)
 print(gp.symmetry(crystal.atoms), "-", crystal.n_branches, "branches")
 
-bs = crystal.band_structure("GA", 200)   # c along z
+bs = crystal.band_structure("GA", 200)  # c along z
 fig, ax = plt.subplots(figsize=(6, 4.5))
 plot_bands(bs, ax, unit="kHz", color_by="label")
 ax.set_title("HCP glass beads along c")

@@ -30,8 +30,13 @@ fig, ax = plt.subplots(figsize=(6, 4.5))
 colors = {"L": "C0", "TR": "C2", "RT": "C3", "R": "C4"}
 for lab, c in colors.items():
     sel = labels == lab
-    ax.scatter(np.broadcast_to(beta[:, None], sel.shape)[sel], omega[sel] / omega_L, s=8,
-               color=c, label=lab)
+    ax.scatter(
+        np.broadcast_to(beta[:, None], sel.shape)[sel],
+        omega[sel] / omega_L,
+        s=8,
+        color=c,
+        label=lab,
+    )
 ax.set_xlabel(r"$\beta$ ($G_B = \beta K_N a^2$, $G_T = \beta K_S a^2$)")
 ax.set_ylabel(r"$\omega(X) / \omega_L^c$")
 ax.legend(title="mode at X")

@@ -130,8 +130,11 @@ def seekpath_points(crystal) -> list:
     from .build import _species
 
     spglib.error.OLD_ERROR_HANDLING = False  # seekpath calls spglib
-    structure = (crystal.cell / length_scale(crystal.atoms),
-                 crystal.atoms.get_scaled_positions(), _species(crystal.atoms))
+    structure = (
+        crystal.cell / length_scale(crystal.atoms),
+        crystal.atoms.get_scaled_positions(),
+        _species(crystal.atoms),
+    )
     try:
         res = seekpath.get_path_orig_cell(structure, with_time_reversal=True)
     except Exception as exc:  # noqa: BLE001 - seekpath raises several types

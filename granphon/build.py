@@ -129,8 +129,9 @@ def sc(diameter: float = DEFAULT_DIAMETER, density: float = DEFAULT_DENSITY) -> 
 LATTICES = {"fcc": fcc, "hcp": hcp, "bcc": bcc, "sc": sc}
 
 
-def lattice(name: str, diameter: float = DEFAULT_DIAMETER, density: float = DEFAULT_DENSITY,
-            **kwargs) -> Atoms:
+def lattice(
+    name: str, diameter: float = DEFAULT_DIAMETER, density: float = DEFAULT_DENSITY, **kwargs
+) -> Atoms:
     """Build a built-in packing by name (``"fcc"``, ``"hcp"``, ``"bcc"``, ``"sc"``)."""
     try:
         builder = LATTICES[name.lower()]
@@ -179,8 +180,9 @@ def validate_packing(atoms: Atoms) -> None:
             "and give a full 3x3 cell"
         )
     if abs(atoms.cell.volume) <= 0 or not np.isfinite(atoms.cell.volume):
-        raise GranphonError("the cell is degenerate (zero volume): give three independent "
-                            "cell vectors in metres")
+        raise GranphonError(
+            "the cell is degenerate (zero volume): give three independent cell vectors in metres"
+        )
     for name in ("diameter", "density"):
         if name not in atoms.arrays:
             raise GranphonError(
@@ -261,8 +263,9 @@ def symmetry(atoms: Atoms, tolerance: float = 1e-4) -> SymmetryReport:
     try:
         ds = spglib.get_symmetry_dataset(cell, symprec=tolerance)
     except Exception as exc:  # spglib.error.SpglibError
-        raise GranphonError(f"spglib could not find the symmetry: {exc}; try a larger "
-                            "tolerance") from exc
+        raise GranphonError(
+            f"spglib could not find the symmetry: {exc}; try a larger tolerance"
+        ) from exc
     return SymmetryReport(
         international=ds.international,
         number=int(ds.number),

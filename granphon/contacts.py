@@ -150,9 +150,7 @@ class HertzMindlin(ContactLaw):
 
     def stiffness(self, r_i, r_j):
         k_n = self._k_n(self.effective_radius(r_i, r_j))
-        return k_n, self.shear_ratio * k_n, np.full_like(k_n, self.g_b), np.full_like(
-            k_n, self.g_t
-        )
+        return k_n, self.shear_ratio * k_n, np.full_like(k_n, self.g_b), np.full_like(k_n, self.g_t)
 
     def linearize(self, diameter: float) -> LinearContact:
         """The :class:`LinearContact` of two equal beads of ``diameter`` (m)."""

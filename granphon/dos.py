@@ -106,8 +106,9 @@ class DensityOfStates:
         t = self.translational_weight.ravel()
         share = {"total": 1.0, "translational": t, "rotational": 1.0 - t}[part]
         flat = omega.ravel()
-        return _broaden(flat, self.frequencies.ravel(), w * share, "gaussian",
-                        self.sigma).reshape(omega.shape)
+        return _broaden(flat, self.frequencies.ravel(), w * share, "gaussian", self.sigma).reshape(
+            omega.shape
+        )
 
     @property
     def frequency(self) -> np.ndarray:
@@ -174,8 +175,9 @@ def irreducible_mesh(crystal, mesh, symprec: float = 1e-5):
     scale = length_scale(crystal.atoms)
     cell = (crystal.cell / scale, crystal.atoms.get_scaled_positions(), _species(crystal.atoms))
     try:
-        mapping, grid = spglib.get_ir_reciprocal_mesh(mesh, cell, is_shift=[0, 0, 0],
-                                                      symprec=symprec)
+        mapping, grid = spglib.get_ir_reciprocal_mesh(
+            mesh, cell, is_shift=[0, 0, 0], symprec=symprec
+        )
     except Exception as exc:  # spglib.error.SpglibError
         raise GranphonError(
             f"spglib could not reduce the mesh ({exc}); use symmetry=False"

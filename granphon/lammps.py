@@ -268,8 +268,14 @@ def granular_coefficients(crystal: GranularCrystal) -> list[GranularCoefficients
             r_eff = r_i * r_j / (r_i + r_j)
             out.append(
                 GranularCoefficients(
-                    ti + 1, tj + 1, float(type_d[ti]), float(type_d[tj]),
-                    k_n=k_n, k_t=k_s, k_roll=g_b / r_eff**2, k_twist=g_t,
+                    ti + 1,
+                    tj + 1,
+                    float(type_d[ti]),
+                    float(type_d[tj]),
+                    k_n=k_n,
+                    k_t=k_s,
+                    k_roll=g_b / r_eff**2,
+                    k_twist=g_t,
                 )
             )
     return out
@@ -487,8 +493,9 @@ def write_lammps(
             amplitude /= float(np.mean(diameter)) / 2
     amplitude = float(amplitude)
     if not np.isfinite(amplitude) or amplitude <= 0:
-        raise GranphonError(f"amplitude must be a positive number (m/s or rad/s), got "
-                            f"{amplitude!r}")
+        raise GranphonError(
+            f"amplitude must be a positive number (m/s or rad/s), got {amplitude!r}"
+        )
     types, type_d = _bead_types(diameter)
     coeffs = granular_coefficients(crystal)
     _write_data(directory / _DATA, box, pos, types, diameter, density, len(type_d))
@@ -497,7 +504,7 @@ def write_lammps(
     kick = {c: 0.0 for c in COMPONENTS}
     kick[comp] = amplitude
     kick_region = ["INF"] * 6
-    kick_region[2 * axis: 2 * axis + 2] = ["0.0", _num(spacing)]
+    kick_region[2 * axis : 2 * axis + 2] = ["0.0", _num(spacing)]
     lines = [
         f"# granphon -> LAMMPS: {len(pos)} beads, {n_layers} layers along {'xyz'[axis]}, "
         f"cross section {cross_section[0]}x{cross_section[1]}",
@@ -583,8 +590,9 @@ def _resolve_axis(direction) -> int:
     )
 
 
-def _box_geometry(crystal: GranularCrystal, n_layers, cross_section, axis: int,
-                  precompression: float):
+def _box_geometry(
+    crystal: GranularCrystal, n_layers, cross_section, axis: int, precompression: float
+):
     """Pre-compressed orthogonal box of the layered supercell, layer ``l`` centred at
     ``(l + 1/2) spacing`` along ``axis``; returns box lengths (3,), positions (N, 3),
     diameters, densities (N,) and the layer spacing (all SI)."""
@@ -614,8 +622,10 @@ def _box_geometry(crystal: GranularCrystal, n_layers, cross_section, axis: int,
     resid -= box[axis] * np.round((resid - resid[0]) / box[axis])
     offset = np.mean(resid)
     if np.ptp(resid) > 1e-6 * spacing:
-        raise GranphonError("the beads of a layer do not share one plane normal to "
-                            f"{'xyz'[axis]}: the per-layer bins would mix layers")
+        raise GranphonError(
+            "the beads of a layer do not share one plane normal to "
+            f"{'xyz'[axis]}: the per-layer bins would mix layers"
+        )
     pos[:, axis] += spacing / 2 - offset
     pos = np.mod(pos, box)
     return box, pos, atoms.arrays["diameter"], atoms.arrays["density"], spacing
@@ -721,8 +731,9 @@ def run_lammps(
             try:
                 lmp = lammps.lammps(cmdargs=args)
             except Exception as exc:
-                raise GranphonError(f"LAMMPS could not start: {exc}; reinstall with "
-                                    f"{INSTALL_HINT}") from exc
+                raise GranphonError(
+                    f"LAMMPS could not start: {exc}; reinstall with {INSTALL_HINT}"
+                ) from exc
             try:
                 lmp.file(_INPUT)
             except Exception as exc:
@@ -750,11 +761,19 @@ def run_lammps(
                 )
             cmd = [launcher, "-np", str(ranks), *cmd]
         try:
-            proc = subprocess.run(cmd, cwd=directory, env=_lammps_env(), capture_output=True,
-                                  text=True, timeout=timeout)
+            proc = subprocess.run(
+                cmd,
+                cwd=directory,
+                env=_lammps_env(),
+                capture_output=True,
+                text=True,
+                timeout=timeout,
+            )
         except subprocess.TimeoutExpired:
-            raise GranphonError(f"LAMMPS did not finish within {timeout} s: raise the "
-                                "timeout or shorten the run (n_samples)") from None
+            raise GranphonError(
+                f"LAMMPS did not finish within {timeout} s: raise the "
+                "timeout or shorten the run (n_samples)"
+            ) from None
         if proc.returncode != 0:
             tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
             raise GranphonError(

@@ -316,8 +316,7 @@ class SlownessSurface:
     longitudinal: np.ndarray
 
 
-_PLANES = {"xy": ((1, 0, 0), (0, 1, 0)), "xz": ((1, 0, 0), (0, 0, 1)),
-           "yz": ((0, 1, 0), (0, 0, 1))}
+_PLANES = {"xy": ((1, 0, 0), (0, 1, 0)), "xz": ((1, 0, 0), (0, 0, 1)), "yz": ((0, 1, 0), (0, 0, 1))}
 
 
 def slowness_surface(crystal, plane="xy", npoints: int = 361) -> SlownessSurface:
@@ -366,6 +365,11 @@ def slowness_surface(crystal, plane="xy", npoints: int = 361) -> SlownessSurface
         slow = n[:, None, :] / c[:, :, None]
     longitudinal = np.einsum("nc,ncb->nb", n, pol) ** 2
     return SlownessSurface(
-        directions=n, angle=theta, plane_axes=np.stack([e1, e2]), phase_speed=c,
-        slowness=slow, group_velocity=v, longitudinal=longitudinal,
+        directions=n,
+        angle=theta,
+        plane_axes=np.stack([e1, e2]),
+        phase_speed=c,
+        slowness=slow,
+        group_velocity=v,
+        longitudinal=longitudinal,
     )

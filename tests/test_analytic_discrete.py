@@ -220,18 +220,32 @@ def test_printed_tr_rt_expanded_radicands_match_numerics(crystal):
     s, c = np.sin(kap), np.cos(kap)
     kn, ks, a = KN, KS, A
     half = ((60 * g_b + 20 * g_t) / a**2 + 2 * kn) * s**2 + 9 * ks * c**2 + 11 * ks
-    rad = (4 * ((900 * g_b**2 + 100 * g_t**2) / a**4 + kn**2 - 60 * kn * g_b / a**2
-                + 600 * g_t * g_b / a**4 - 20 * kn * g_t / a**2) * s**4
-           + ks * ((630 * g_b + 210 * g_t) / a**2 - 21 * kn) * np.sin(2 * kap) ** 2
-           + 4 * ks * (kn - (30 * g_b + 10 * g_t) / a**2) * s**2
-           + ks**2 / 4 * (121 * np.cos(2 * kap) ** 2 + 798 * np.cos(2 * kap) + 681))
+    rad = (
+        4
+        * (
+            (900 * g_b**2 + 100 * g_t**2) / a**4
+            + kn**2
+            - 60 * kn * g_b / a**2
+            + 600 * g_t * g_b / a**4
+            - 20 * kn * g_t / a**2
+        )
+        * s**4
+        + ks * ((630 * g_b + 210 * g_t) / a**2 - 21 * kn) * np.sin(2 * kap) ** 2
+        + 4 * ks * (kn - (30 * g_b + 10 * g_t) / a**2) * s**2
+        + ks**2 / 4 * (121 * np.cos(2 * kap) ** 2 + 798 * np.cos(2 * kap) + 681)
+    )
     num = numerical_branches(crystal, kx)
     scale = num["RT"].max()
     close(np.sqrt((half + np.sqrt(rad)) / m), num["RT"][:, 0], scale)
     close(np.sqrt(np.clip(half - np.sqrt(rad), 0, None) / m), num["TR"][:, 0], scale)
     if g_b == 0 and g_t == 0:
-        rad_f = (4 * kn**2 * s**4 + c**2 * (399 * ks**2 - 4 * kn * ks)
-                 - np.sin(2 * kap) ** 2 * (121 * ks**2 / 4 + 21 * kn * ks) + ks**2 + 4 * kn * ks)
+        rad_f = (
+            4 * kn**2 * s**4
+            + c**2 * (399 * ks**2 - 4 * kn * ks)
+            - np.sin(2 * kap) ** 2 * (121 * ks**2 / 4 + 21 * kn * ks)
+            + ks**2
+            + 4 * kn * ks
+        )
         close(np.sqrt((half + np.sqrt(rad_f)) / m), num["RT"][:, 0], scale)
 
 
@@ -255,8 +269,9 @@ def test_printed_pi_rho_a3_forms_other_than_eqcutoffL_match_numerics():
         rttr1 = np.sqrt(60 * (KS + (12 * g_b + 4 * g_t) / A**2) / v)
         rttr2 = 2 * np.sqrt(6 * (KN + 3 * KS) / v)
         np.testing.assert_allclose(r, nx["R"][0], rtol=1e-12)
-        np.testing.assert_allclose(sorted([rttr1, rttr2]), [nx["TR"][0, 0], nx["RT"][0, 0]],
-                                   rtol=1e-12)
+        np.testing.assert_allclose(
+            sorted([rttr1, rttr2]), [nx["TR"][0, 0], nx["RT"][0, 0]], rtol=1e-12
+        )
         np.testing.assert_allclose(np.sqrt(240 * KS / v), c.omega(np.zeros(3))[-1], rtol=1e-12)
 
 
@@ -312,8 +327,16 @@ def test_from_crystal_rejects_other_packings(packing):
 
 @pytest.mark.parametrize(
     "kwargs",
-    [dict(diameter=-1.0), dict(diameter=np.nan), dict(mass=0.0), dict(k_n=-1.0),
-     dict(k_s=np.nan), dict(g_b=-1e-3), dict(g_t=np.inf), dict(mass="heavy")],
+    [
+        dict(diameter=-1.0),
+        dict(diameter=np.nan),
+        dict(mass=0.0),
+        dict(k_n=-1.0),
+        dict(k_s=np.nan),
+        dict(g_b=-1e-3),
+        dict(g_t=np.inf),
+        dict(mass="heavy"),
+    ],
 )
 def test_bad_parameters_raise_granphon_error(kwargs):
     base = dict(diameter=A, mass=1e-5, k_n=KN, k_s=KS, g_b=0.0, g_t=0.0)

@@ -18,9 +18,26 @@ def test_bands_default_writes_a_non_empty_png(tmp_path):
 
 def test_bands_writes_data_and_vector_formats(tmp_path):
     out, data = tmp_path / "hcp.pdf", tmp_path / "hcp.json"
-    args = ["bands", "hcp", "--path", "GMKGA", "--points", "40", "--models", "none",
-            "--unit", "kHz", "--g-b-rel", "0.1", "--g-t-rel", "0.1", "--out", str(out),
-            "--data", str(data)]
+    args = [
+        "bands",
+        "hcp",
+        "--path",
+        "GMKGA",
+        "--points",
+        "40",
+        "--models",
+        "none",
+        "--unit",
+        "kHz",
+        "--g-b-rel",
+        "0.1",
+        "--g-t-rel",
+        "0.1",
+        "--out",
+        str(out),
+        "--data",
+        str(data),
+    ]
     assert main(args) == 0
     assert out.read_bytes()[:4] == b"%PDF"
     table = json.loads(data.read_text())
@@ -32,8 +49,25 @@ def test_bands_csv_in_si_units(tmp_path):
     import numpy as np
 
     data = tmp_path / "sc.csv"
-    assert main(["bands", "sc", "--points", "20", "--models", "none", "--k-n", "1e5",
-                 "--out", str(tmp_path / "sc.svg"), "--data", str(data)]) == 0
+    assert (
+        main(
+            [
+                "bands",
+                "sc",
+                "--points",
+                "20",
+                "--models",
+                "none",
+                "--k-n",
+                "1e5",
+                "--out",
+                str(tmp_path / "sc.svg"),
+                "--data",
+                str(data),
+            ]
+        )
+        == 0
+    )
     table = np.loadtxt(data, delimiter=",", skiprows=1)
     assert table.shape == (20, 4 + 12)
     assert np.allclose(table[:, 4:10] / (2 * np.pi), table[:, 10:])
@@ -60,6 +94,10 @@ def test_missing_output_directory_and_bad_input_are_clear_errors(tmp_path, capsy
 
 @pytest.mark.parametrize("sub", [[], ["bands"]])
 def test_help_runs(sub):
-    res = subprocess.run([sys.executable, "-m", "granphon", *sub, "--help"],
-                         capture_output=True, text=True, timeout=60)
+    res = subprocess.run(
+        [sys.executable, "-m", "granphon", *sub, "--help"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert res.returncode == 0 and "usage" in res.stdout

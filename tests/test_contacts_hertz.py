@@ -24,8 +24,7 @@ def hertz_force(delta, r1, r2, young=E, nu=NU):
 
 
 def static_overlap(force, r1, r2, **kw):
-    return brentq(lambda d: hertz_force(d, r1, r2, **kw) - force, 0.0, 1e-3, xtol=1e-22,
-                  rtol=1e-15)
+    return brentq(lambda d: hertz_force(d, r1, r2, **kw) - force, 0.0, 1e-3, xtol=1e-22, rtol=1e-15)
 
 
 def test_paper_hertz_numbers_sec_iv():
@@ -43,8 +42,12 @@ def test_normal_stiffness_is_the_derivative_of_the_hertz_force_at_the_static_ove
     delta0 = static_overlap(F0, r, r)
     h = 1e-4 * delta0
     # five-point central difference of the force law written above
-    dF = (-hertz_force(delta0 + 2 * h, r, r) + 8 * hertz_force(delta0 + h, r, r)
-          - 8 * hertz_force(delta0 - h, r, r) + hertz_force(delta0 - 2 * h, r, r)) / (12 * h)
+    dF = (
+        -hertz_force(delta0 + 2 * h, r, r)
+        + 8 * hertz_force(delta0 + h, r, r)
+        - 8 * hertz_force(delta0 - h, r, r)
+        + hertz_force(delta0 - 2 * h, r, r)
+    ) / (12 * h)
     law = HertzMindlin(E, NU, F0)
     assert law.overlap(A) == pytest.approx(delta0, rel=1e-12)
     assert law.linearize(A).k_n == pytest.approx(dF, rel=1e-9)
@@ -59,8 +62,7 @@ def test_paper_printed_hertz_formulas_agree_with_the_contact_law():
     law = HertzMindlin(E, NU, F0)
     assert law.linearize(A).k_n == pytest.approx(k_n_printed, rel=1e-12)
     assert law.overlap(A) == pytest.approx(delta_printed, rel=1e-12)
-    assert law.linearize(A).k_s == pytest.approx(2 * (1 - NU) / (2 - NU) * k_n_printed,
-                                                 rel=1e-12)
+    assert law.linearize(A).k_s == pytest.approx(2 * (1 - NU) / (2 - NU) * k_n_printed, rel=1e-12)
 
 
 def test_unequal_beads_use_the_effective_radius():
@@ -104,8 +106,16 @@ def test_non_numeric_poisson_raises_granphon_error(nu):
 
 @pytest.mark.parametrize(
     "kwargs",
-    [dict(young=-1.0), dict(young=np.nan), dict(young=0.0), dict(normal_force=0.0),
-     dict(normal_force=-2e-3), dict(normal_force=np.nan), dict(g_b=-1.0), dict(g_t=np.nan)],
+    [
+        dict(young=-1.0),
+        dict(young=np.nan),
+        dict(young=0.0),
+        dict(normal_force=0.0),
+        dict(normal_force=-2e-3),
+        dict(normal_force=np.nan),
+        dict(g_b=-1.0),
+        dict(g_t=np.nan),
+    ],
 )
 def test_bad_hertz_parameters_raise(kwargs):
     with pytest.raises(GranphonError):
@@ -123,8 +133,17 @@ def test_bad_diameter_in_linearize_and_overlap_raises(diameter):
 
 @pytest.mark.parametrize(
     "args",
-    [(-1.0, 1.0), (0.0, 1.0), (np.nan, 1.0), (1.0, -1.0), (1.0, np.nan), (1.0, np.inf),
-     (1.0, 1.0, -1.0, 0.0), (1.0, 1.0, 0.0, np.nan), ("stiff", 1.0)],
+    [
+        (-1.0, 1.0),
+        (0.0, 1.0),
+        (np.nan, 1.0),
+        (1.0, -1.0),
+        (1.0, np.nan),
+        (1.0, np.inf),
+        (1.0, 1.0, -1.0, 0.0),
+        (1.0, 1.0, 0.0, np.nan),
+        ("stiff", 1.0),
+    ],
 )
 def test_negative_or_nan_linear_stiffness_raises(args):
     with pytest.raises(GranphonError):

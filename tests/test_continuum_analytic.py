@@ -28,8 +28,11 @@ def solver(cls, g_b, g_t, ka):
 
 def rt_rt_printed_enhanced_frictional(k, coeff):
     """eq. eqdispTRRTenh as printed, with the k^4 coefficient of the discriminant free."""
-    A_ = 120 * KS / (PR * A**3) + (6 * KN - 27 * KS) * k**2 / (4 * PR * A) \
+    A_ = (
+        120 * KS / (PR * A**3)
+        + (6 * KN - 27 * KS) * k**2 / (4 * PR * A)
         - 3 * KS * k**4 * A / (8 * PR)
+    )
     disc = A_**2 + (KN + KS) * KS / (PR**2 * A**2) * (coeff * k**4 - 720 * k**2 / A**2)
     return np.sqrt(A_ - np.sqrt(disc)), np.sqrt(A_ + np.sqrt(disc))
 
@@ -70,22 +73,29 @@ def test_enhanced_rolling_characteristic_equation_needs_the_k6_term():
     # dropping the s p1 k^6 term (the printed characteristic equation) changes omega_RT
     k2 = (ka[0] / A) ** 2
     Gs = 3 * GB + GT
-    A_ = 120 * KS / (PR * A**3) + ((6 * KN - 27 * KS) / (4 * PR * A) + 15 * Gs / (PR * A**3)) \
-        * k2 - 3 * KS * A / (8 * PR) * k2**2
-    disc = A_**2 + (KN + KS) * KS / (PR**2 * A**2) * (67.5 * k2**2 - 720 * k2 / A**2) \
+    A_ = (
+        120 * KS / (PR * A**3)
+        + ((6 * KN - 27 * KS) / (4 * PR * A) + 15 * Gs / (PR * A**3)) * k2
+        - 3 * KS * A / (8 * PR) * k2**2
+    )
+    disc = (
+        A_**2
+        + (KN + KS) * KS / (PR**2 * A**2) * (67.5 * k2**2 - 720 * k2 / A**2)
         - 90 * Gs * (KN + 3 * KS) / (PR**2 * A**4) * k2**2
+    )
     assert abs(np.sqrt(A_ + np.sqrt(disc)) / w[4] - 1) > 1e-4
 
 
 @pytest.mark.parametrize("g", [(0.0, 0.0), (GB, GT)])
 def test_long_wave_forms_are_tangent_to_the_solvers(g):
     ka = np.array([0.003])
-    for cls, form in ((Cosserat, cosserat_fcc_x_long_wave),
-                      (EnhancedMicropolar, enhanced_fcc_x_long_wave)):
+    for cls, form in (
+        (Cosserat, cosserat_fcc_x_long_wave),
+        (EnhancedMicropolar, enhanced_fcc_x_long_wave),
+    ):
         w = solver(cls, *g, ka).omega[0]
         d = form(ka / A, KN, KS, A, RHO_B, *g)
-        approx = np.sort([d["TR"][0], d["TR"][0], d["L"][0], d["RT"][0], d["RT"][0],
-                          d["R"][0]])
+        approx = np.sort([d["TR"][0], d["TR"][0], d["L"][0], d["RT"][0], d["RT"][0], d["R"][0]])
         # relative error: O((ka)^2) = 1e-5 * gamma for the acoustic branches (gamma = -1/80
         # for TR), O((ka)^4) for the optical ones
         np.testing.assert_allclose(w[:3], approx[:3], rtol=2e-7)

@@ -28,8 +28,11 @@ from granphon.continuum import (
 
 RHO_B = RHO
 LAW = PAPER_LAW
-CASES = {"frictional": (0.0, 0.0), "rolling": (KN * A**2 / 10, KS * A**2 / 10),
-         "stiff-rolling": (KN * A**2, KS * A**2)}
+CASES = {
+    "frictional": (0.0, 0.0),
+    "rolling": (KN * A**2 / 10, KS * A**2 / 10),
+    "stiff-rolling": (KN * A**2, KS * A**2),
+}
 
 
 def crystal(lattice="fcc", g_b=0.0, g_t=0.0):
@@ -51,8 +54,9 @@ def closed_form_sorted(d):
 
 
 @pytest.mark.parametrize("case", list(CASES))
-@pytest.mark.parametrize("cls, form", [(Cosserat, cosserat_fcc_x), (EnhancedMicropolar,
-                                                                   enhanced_fcc_x)])
+@pytest.mark.parametrize(
+    "cls, form", [(Cosserat, cosserat_fcc_x), (EnhancedMicropolar, enhanced_fcc_x)]
+)
 def test_model_matches_its_corrected_closed_form_along_x(case, cls, form):
     ka = np.linspace(0.02, np.pi * np.sqrt(2), 40)  # Gamma to X
     with warnings.catch_warnings():
@@ -71,8 +75,7 @@ def test_characteristic_equation_in_tensor_components_matches_solver(case, enhan
     p = (c["P12311"], c["P21311"]) if enhanced else (0.0, 0.0)
     # s = S_13121 - S_13211 = 2 S_13121 (the defining sum), which equals Q_1331
     s = 2 * c["S13121"]
-    tr, rt = tr_rt_from_components(ka / A, c["rho"], c["J"], c["C44"], c["M213"], *p,
-                                   c["Q1331"], s)
+    tr, rt = tr_rt_from_components(ka / A, c["rho"], c["J"], c["C44"], c["M213"], *p, c["Q1331"], s)
     cls = EnhancedMicropolar if enhanced else Cosserat
     sol = cls(FCC_G[case]).solve(along_x(ka), warn=False)
     # the (u_y, Pi_z) pair: the branches with U_y or W_z content
@@ -150,7 +153,8 @@ def test_enhanced_k2_coefficients_equal_discrete_fcc_x(case):
     np.testing.assert_allclose(
         [b.beta for b in cos],
         [1 / 80 + (3 * g_b + g_t) / (16 * KS * A**2)] * 2 + [(g_b + g_t) / (8 * KS * A**2)],
-        rtol=1e-6, atol=1e-9,
+        rtol=1e-6,
+        atol=1e-9,
     )
     assert [b.label for b in disc] == ["RT", "RT", "R"]
 
@@ -161,7 +165,9 @@ def test_enhanced_k2_coefficients_equal_discrete_in_random_directions_fcc_bcc_sc
             lw = long_wavelength(CRYSTALS[lattice], d, models=("enhanced",))
             np.testing.assert_allclose(
                 [b.beta for b in lw.branches["enhanced"][3:]],
-                [b.beta for b in lw.branches["discrete"][3:]], rtol=1e-5, atol=1e-8,
+                [b.beta for b in lw.branches["discrete"][3:]],
+                rtol=1e-5,
+                atol=1e-8,
             )
 
 
@@ -193,8 +199,7 @@ def test_omega_is_vectorised_and_ascending():
 def test_model_from_tensors_equals_model_from_crystal():
     cr = CRYSTALS["sc"]
     k = random_directions(3, seed=2) * (0.5 / A)
-    np.testing.assert_array_equal(SecondGradient(tensors(cr)).omega(k),
-                                  SecondGradient(cr).omega(k))
+    np.testing.assert_array_equal(SecondGradient(tensors(cr)).omega(k), SecondGradient(cr).omega(k))
 
 
 def test_enhanced_instability_at_large_k_is_flagged_not_hidden():
@@ -266,5 +271,4 @@ def test_dispersion_rotates_with_the_packing():
     for name in MODELS:
         w0 = model(name, gp.GranularCrystal(atoms, law)).omega(k, warn=False)
         w1 = model(name, gp.GranularCrystal(rot, law)).omega(k @ R.T, warn=False)
-        np.testing.assert_allclose(w1, w0, rtol=1e-9, atol=1e-9 * np.abs(w0).max(),
-                                   err_msg=name)
+        np.testing.assert_allclose(w1, w0, rtol=1e-9, atol=1e-9 * np.abs(w0).max(), err_msg=name)

@@ -24,8 +24,9 @@ def test_overlay_models_draws_each_branch_at_the_model_frequencies(crystal):
     lines = ax.get_lines()
     assert len(lines) == 6
     y, _ = frequency_axis(mod.omega(bs.kpts), "normalized", bs.omega_ref)
-    np.testing.assert_allclose(np.sort([ln.get_ydata() for ln in lines], axis=0),
-                               np.sort(y.T, axis=0))
+    np.testing.assert_allclose(
+        np.sort([ln.get_ydata() for ln in lines], axis=0), np.sort(y.T, axis=0)
+    )
     assert ax.get_legend() is not None
     plt.close(fig)
 

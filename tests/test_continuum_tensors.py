@@ -32,14 +32,16 @@ def fcc_t():
 def test_fcc_voigt_matches_hand_derived_lattice_sums(fcc_t):
     s = 1 / (A * SQ2)
     off = (KN - KS) * s
-    expected = np.array([
-        [2 * (KN + KS) * s, off, off, 0, 0, 0],
-        [off, (5 * KN + 3 * KS) / 2 * s, off / 2, 0, 0, 0],
-        [off, off / 2, (5 * KN + 3 * KS) / 2 * s, 0, 0, 0],
-        [0, 0, 0, (KN + KS) * s, 0, 0],
-        [0, 0, 0, 0, (KN + KS) * s, 0],
-        [0, 0, 0, 0, 0, (KN + 3 * KS) / 2 * s],
-    ])
+    expected = np.array(
+        [
+            [2 * (KN + KS) * s, off, off, 0, 0, 0],
+            [off, (5 * KN + 3 * KS) / 2 * s, off / 2, 0, 0, 0],
+            [off, off / 2, (5 * KN + 3 * KS) / 2 * s, 0, 0, 0],
+            [0, 0, 0, (KN + KS) * s, 0, 0],
+            [0, 0, 0, 0, (KN + KS) * s, 0],
+            [0, 0, 0, 0, 0, (KN + 3 * KS) / 2 * s],
+        ]
+    )
     np.testing.assert_allclose(fcc_t.voigt("paper"), expected, rtol=1e-12, atol=1e-6)
 
 
@@ -59,15 +61,15 @@ def test_symmetrised_C_has_all_elastic_symmetries(fcc_t):
 
 
 def test_fcc_M_is_minus_eps_times_2sqrt2_ks_over_a(fcc_t):
-    np.testing.assert_allclose(fcc_t.M, -levi_civita() * 2 * SQ2 * KS / A, rtol=1e-12,
-                               atol=1e-6)
+    np.testing.assert_allclose(fcc_t.M, -levi_civita() * 2 * SQ2 * KS / A, rtol=1e-12, atol=1e-6)
 
 
 def test_fcc_P_components_quoted_by_the_paper_agree_with_the_sums(fcc_t):
     P = fcc_t.P
     # P_ij111 = eps_ji1 K_S a / (4 sqrt2)  (Sec. VII, before eq. eqLWenhR)
-    np.testing.assert_allclose(P[:, :, 0, 0, 0], levi_civita()[:, :, 0].T * KS * A / (4 * SQ2),
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        P[:, :, 0, 0, 0], levi_civita()[:, :, 0].T * KS * A / (4 * SQ2), atol=1e-15
+    )
     assert P[0, 1, 2, 0, 0] == pytest.approx(-SQ2 * KS * A / 4, rel=1e-12)  # P_12311
     assert P[1, 0, 2, 0, 0] == pytest.approx(SQ2 * KS * A / 8, rel=1e-12)  # P_21311
 
@@ -105,8 +107,11 @@ def test_tensors_of_a_supercell_equal_those_of_the_primitive_cell(fcc_t):
     atoms = gp.fcc(A, 2000.0).repeat((2, 1, 2))
     big = tensors(gp.GranularCrystal(atoms, gp.LinearContact(KN, KS, GB, GT)))
     for name in ("C", "E", "M", "P", "Q", "S"):
-        np.testing.assert_allclose(getattr(big, name), getattr(fcc_t, name),
-                                   atol=1e-10 * np.abs(getattr(fcc_t, name)).max())
+        np.testing.assert_allclose(
+            getattr(big, name),
+            getattr(fcc_t, name),
+            atol=1e-10 * np.abs(getattr(fcc_t, name)).max(),
+        )
     assert big.rho == pytest.approx(fcc_t.rho) and big.J == pytest.approx(fcc_t.J)
 
 
@@ -123,8 +128,9 @@ def test_hcp_odd_tensors_vanish_per_cell_but_not_per_bead():
     for name in ("D", "N", "R", "T", "force"):
         assert not any(rep["per_bead"][name]), name
     # the two beads' odd sums are opposite (inversion swaps them)
-    np.testing.assert_allclose(t.per_bead["D"][0], -t.per_bead["D"][1],
-                               atol=1e-9 * np.abs(t.per_bead["D"]).max())
+    np.testing.assert_allclose(
+        t.per_bead["D"][0], -t.per_bead["D"][1], atol=1e-9 * np.abs(t.per_bead["D"]).max()
+    )
 
 
 def test_crystal_without_contacts_raises():
@@ -143,10 +149,15 @@ def test_tensors_rotate_with_the_packing():
     law = gp.LinearContact(KN, KS, GB, GT)
     t0 = tensors(gp.GranularCrystal(atoms, law))
     t1 = tensors(gp.GranularCrystal(rot, law))
-    for name, idx in (("C", "abcd,ia,jb,kc,ld->ijkl"), ("M", "abc,ia,jb,kc->ijk"),
-                      ("Q", "abcd,ia,jb,kc,ld->ijkl"), ("S", "abcde,ia,jb,kc,ld,me->ijklm"),
-                      ("P", "abcde,ia,jb,kc,ld,me->ijklm")):
+    for name, idx in (
+        ("C", "abcd,ia,jb,kc,ld->ijkl"),
+        ("M", "abc,ia,jb,kc->ijk"),
+        ("Q", "abcd,ia,jb,kc,ld->ijkl"),
+        ("S", "abcde,ia,jb,kc,ld,me->ijklm"),
+        ("P", "abcde,ia,jb,kc,ld,me->ijklm"),
+    ):
         # M, S, P carry one eps: a proper rotation (det +1) keeps them tensors
         rotated = np.einsum(idx, getattr(t0, name), *([R] * (len(idx.split(",")) - 1)))
-        np.testing.assert_allclose(getattr(t1, name), rotated,
-                                   atol=1e-10 * np.abs(getattr(t0, name)).max(), err_msg=name)
+        np.testing.assert_allclose(
+            getattr(t1, name), rotated, atol=1e-10 * np.abs(getattr(t0, name)).max(), err_msg=name
+        )

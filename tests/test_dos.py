@@ -120,7 +120,10 @@ def test_dos_plot_keeps_six_modes_under_the_curve_in_khz(fcc):
     assert np.trapezoid(total.get_ydata(), total.get_xdata()) == pytest.approx(6, rel=1e-9)
     assert "kHz" in ax.get_xlabel() and "per kHz" in ax.get_ylabel()
     assert [t.get_text() for t in ax.get_legend().get_texts()] == [
-        "total", "translational", "rotational"]
+        "total",
+        "translational",
+        "rotational",
+    ]
     with pytest.raises(GranphonError, match="omega_ref"):
         plot_dos(dos, ax, unit="normalized")
     plt.close(fig)

@@ -86,8 +86,9 @@ def test_supercell_bands_fold_at_general_k(hcp_crystal, paper_contact, rng):
     k = _random_k(rng, 3)
     b1 = hcp_crystal.reciprocal_cell[0]
     expected = np.sort(np.concatenate([hcp_crystal.omega(k), hcp_crystal.omega(k + b1 / 2)], 1))
-    assert np.allclose(supercell.omega(k) ** 2, expected**2, rtol=1e-9,
-                       atol=1e-12 * expected.max() ** 2)
+    assert np.allclose(
+        supercell.omega(k) ** 2, expected**2, rtol=1e-9, atol=1e-12 * expected.max() ** 2
+    )
 
 
 def test_omega_is_periodic_in_the_reciprocal_lattice(hcp_crystal, rng):
@@ -106,6 +107,7 @@ def test_batched_shapes_and_ascending_order(fcc_crystal, rng):
 
 
 # --- the contact law itself -------------------------------------------------------------
+
 
 def _random_contact(rng, n=5, equal=False):
     normal = rng.normal(size=(n, 3))
@@ -191,8 +193,10 @@ def test_unequal_beads_rock_salt_packing(paper_contact, rng):
     assert np.all(w[:6] < 1e-6 * w.max()) and np.all(w[6:] > 1e-3 * w.max())
     gear = np.zeros(12)
     gear[3], gear[9] = 1 / d_big, -1 / d_small  # w_x of bead 0 and bead 1
-    assert np.abs(crystal.dynamical_matrix(np.zeros(3)) @ (gear * np.sqrt(crystal.mass_vector))
-                  ).max() < 1e-6 * w.max() ** 2 * np.abs(gear).max()
+    assert (
+        np.abs(crystal.dynamical_matrix(np.zeros(3)) @ (gear * np.sqrt(crystal.mass_vector))).max()
+        < 1e-6 * w.max() ** 2 * np.abs(gear).max()
+    )
     # rolling resistance removes the gear modes
     rolling = gp.HertzMindlin(69e9, 0.3, 2e-3, g_b=1e-2, g_t=1e-2)
     w = gp.GranularCrystal(atoms, rolling).omega(np.zeros(3))
@@ -203,6 +207,7 @@ def test_unequal_beads_rock_salt_packing(paper_contact, rng):
 
 
 # --- bad input ----------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize(
     "k", [np.zeros(2), np.zeros((4, 2)), [[np.nan, 0, 0]], [[np.inf, 0, 0]], "abc", 1.0]
@@ -228,9 +233,14 @@ def test_beads_with_no_contact_raise(paper_contact):
 
 @pytest.mark.parametrize(
     "kwargs",
-    [dict(k_n=-1.0, k_s=1.0), dict(k_n=1.0, k_s=-1.0), dict(k_n=float("nan"), k_s=1.0),
-     dict(k_n=1.0, k_s=1.0, g_b=-1.0), dict(k_n=1.0, k_s=1.0, g_t=float("nan")),
-     dict(k_n=0.0, k_s=1.0)],
+    [
+        dict(k_n=-1.0, k_s=1.0),
+        dict(k_n=1.0, k_s=-1.0),
+        dict(k_n=float("nan"), k_s=1.0),
+        dict(k_n=1.0, k_s=1.0, g_b=-1.0),
+        dict(k_n=1.0, k_s=1.0, g_t=float("nan")),
+        dict(k_n=0.0, k_s=1.0),
+    ],
 )
 def test_bad_stiffness_raises(kwargs):
     with pytest.raises(gp.GranphonError):
@@ -258,8 +268,14 @@ def test_unstable_packing_raises_instead_of_nan():
 
 @pytest.mark.parametrize(
     "atoms",
-    [gp.fcc(A, RHO), gp.bcc(A, RHO), gp.sc(A, RHO), gp.hcp(A, RHO),
-     gp.hcp(A, RHO).repeat((2, 1, 1)), gp.fcc(A, RHO, "cubic").repeat((1, 2, 1))],
+    [
+        gp.fcc(A, RHO),
+        gp.bcc(A, RHO),
+        gp.sc(A, RHO),
+        gp.hcp(A, RHO),
+        gp.hcp(A, RHO).repeat((2, 1, 1)),
+        gp.fcc(A, RHO, "cubic").repeat((1, 2, 1)),
+    ],
     ids=["fcc", "bcc", "sc", "hcp", "hcp-211", "fcc-121"],
 )
 def test_real_form_gives_the_complex_eigenvalues(atoms, paper_contact, rng):
@@ -288,5 +304,6 @@ def test_packing_without_inversion_uses_the_complex_solver(paper_contact, rng):
     assert not crystal.dynamics.real_form
     k = _random_k(rng, 10, np.pi / a)
     w2 = np.linalg.eigvalsh(crystal.dynamical_matrix(k))
-    assert np.allclose(crystal.omega(k) ** 2, np.clip(w2, 0, None), rtol=1e-10,
-                       atol=1e-12 * w2.max())
+    assert np.allclose(
+        crystal.omega(k) ** 2, np.clip(w2, 0, None), rtol=1e-10, atol=1e-12 * w2.max()
+    )

@@ -11,8 +11,14 @@ EXAMPLES = sorted((pathlib.Path(__file__).parent.parent / "examples").glob("*.py
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=[p.name for p in EXAMPLES])
 def test_example_runs(script, tmp_path):
-    res = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=240, env={"MPLBACKEND": "Agg", **_env()})
+    res = subprocess.run(
+        [sys.executable, str(script)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=240,
+        env={"MPLBACKEND": "Agg", **_env()},
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     for line in res.stdout.splitlines():
         if line.startswith("wrote "):

@@ -16,9 +16,13 @@ def test_summary_table_flags_the_longitudinal_cutoff_typo_and_nothing_else_in_se
 def test_figures_command_writes_discrete_and_continuum_figures(tmp_path):
     assert main(["figures", "--out", str(tmp_path), "--no-simulation"]) == 0
     names = {p.name for p in tmp_path.iterdir()}
-    assert {"paper_fig2_discrete_frictional.png", "paper_fig3_discrete_rolling.png",
-            "continuum_cosserat_fcc_x.png", "continuum_enhanced_fcc_x.png",
-            "summary.md"} <= names
+    assert {
+        "paper_fig2_discrete_frictional.png",
+        "paper_fig3_discrete_rolling.png",
+        "continuum_cosserat_fcc_x.png",
+        "continuum_enhanced_fcc_x.png",
+        "summary.md",
+    } <= names
     assert all((tmp_path / n).stat().st_size > 1000 for n in names)
     # a second run without --force refuses to overwrite
     assert main(["figures", "--out", str(tmp_path), "--no-simulation"]) == 2

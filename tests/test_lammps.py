@@ -96,8 +96,9 @@ def test_lammps_contact_kinematics_reproduce_granphon_contact_blocks(crystal_nam
     for e in range(len(con)):
         q_i, q_j = rng.normal(size=6) * 1e-9, rng.normal(size=6) * 1e-9
         ti, tj = sorted((types[con.i[e]], types[con.j[e]]))
-        got = lammps_contact_response(coeffs[ti, tj], con.r_i[e], con.r_j[e], con.normal[e],
-                                      q_i, q_j)
+        got = lammps_contact_response(
+            coeffs[ti, tj], con.r_i[e], con.r_j[e], con.normal[e], q_i, q_j
+        )
         want = -(H_ii[e] @ q_i + H_ij[e] @ q_j)
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
 
@@ -135,19 +136,24 @@ def test_polydisperse_pairs_get_their_own_effective_radius():
     coeffs = {(c.type_i, c.type_j): c for c in lammps.granular_coefficients(crystal)}
     assert set(coeffs) == {(1, 1), (1, 2), (2, 2)}
     r1, r2 = 0.75e-3, 1.0e-3  # type 1 = the smaller diameter
-    assert coeffs[1, 2].k_roll == pytest.approx(0.07 * (r1 + r2) ** 2 / (r1 * r2) ** 2,
-                                                rel=1e-14)
+    assert coeffs[1, 2].k_roll == pytest.approx(0.07 * (r1 + r2) ** 2 / (r1 * r2) ** 2, rel=1e-14)
     assert coeffs[1, 1].k_roll == pytest.approx(0.07 / (r1 / 2) ** 2, rel=1e-14)
 
 
 def test_written_run_is_precompressed_fcc_with_the_required_settings(tmp_path):
     crystal = paper(True)
-    job = lammps.write_lammps(crystal, tmp_path, n_layers=16, cross_section=(2, 2),
-                              n_samples=64, sample_every=5)
+    job = lammps.write_lammps(
+        crystal, tmp_path, n_layers=16, cross_section=(2, 2), n_samples=64, sample_every=5
+    )
     text = job.input_file.read_text()
     lines = [ln.strip() for ln in text.splitlines()]
-    for required in ("units si", "atom_style sphere", "comm_modify vel yes",
-                     "pair_style granular", "fix integrate all nve/sphere"):
+    for required in (
+        "units si",
+        "atom_style sphere",
+        "comm_modify vel yes",
+        "pair_style granular",
+        "fix integrate all nve/sphere",
+    ):
         assert required in lines
     assert any(ln.startswith("velocity kick set") and ln.endswith("units box") for ln in lines)
     skin = float(next(ln for ln in lines if ln.startswith("neighbor")).split()[1])
@@ -159,8 +165,7 @@ def test_written_run_is_precompressed_fcc_with_the_required_settings(tmp_path):
     table = np.loadtxt(data[start:])
     assert table.shape == (64, 7)
     box = np.array([float(data[i].split()[1]) for i in (5, 6, 7)])
-    np.testing.assert_allclose(box, np.array([8 * np.sqrt(2), 2, 2]) * A * (1 - 1e-5),
-                               rtol=1e-13)
+    np.testing.assert_allclose(box, np.array([8 * np.sqrt(2), 2, 2]) * A * (1 - 1e-5), rtol=1e-13)
     pos = table[:, 4:]
     diff = pos[:, None] - pos[None]
     diff -= box * np.round(diff / box)
@@ -251,9 +256,16 @@ def lammps_run(name, tmp_path_factory):
         rolling, comp, axis = CASES[name]
         crystal = paper(rolling)
         directory = tmp_path_factory.mktemp(name)
-        job = lammps.write_lammps(crystal, directory, n_layers=64, cross_section=(2, 2),
-                                  n_samples=512, sample_every=10, excitation=comp,
-                                  direction=axis)
+        job = lammps.write_lammps(
+            crystal,
+            directory,
+            n_layers=64,
+            cross_section=(2, 2),
+            n_samples=512,
+            sample_every=10,
+            excitation=comp,
+            direction=axis,
+        )
         _RUNS[name] = (crystal, job, lammps.run_lammps(job))
     return _RUNS[name]
 
@@ -301,7 +313,7 @@ def _linear_prediction_frequencies(signals, order, sample_dt):
     signals (columns), by least-squares linear prediction (Prony)."""
     rows, rhs = [], []
     for y in signals.T:
-        rows.append(np.stack([y[i:len(y) - order + i] for i in range(order)], 1))
+        rows.append(np.stack([y[i : len(y) - order + i] for i in range(order)], 1))
         rhs.append(y[order:])
     coef = np.linalg.lstsq(np.concatenate(rows), np.concatenate(rhs), rcond=None)[0]
     z = np.roots(np.concatenate([[1.0], -coef[::-1]]))
@@ -317,8 +329,7 @@ def test_lammps_frequencies_match_verlet_corrected_branches_to_1e4(name, tmp_pat
     sin(omega_num dt / 2) = omega dt / 2 to O(precompression)."""
     crystal, job, samples = lammps_run(name, tmp_path_factory)
     n_l = samples.n_layers
-    X = np.fft.fft(np.stack([samples.component("vy"), samples.component("wz") * A], -1),
-                   axis=1)
+    X = np.fft.fft(np.stack([samples.component("vy"), samples.component("wz") * A], -1), axis=1)
     k = 2 * np.pi * np.arange(1, n_l // 2) / (n_l * samples.layer_spacing)
     w, weight = branches(crystal, job, k)
     dt = job.timestep
@@ -339,8 +350,9 @@ def test_mpirun_two_ranks_reproduce_the_in_process_run(tmp_path):
     for ranks in (1, 2):
         directory = tmp_path / f"np{ranks}"
         directory.mkdir()
-        job = lammps.write_lammps(crystal, directory, n_layers=32, n_samples=128,
-                                  sample_every=10, excitation="vy")
+        job = lammps.write_lammps(
+            crystal, directory, n_layers=32, n_samples=128, sample_every=10, excitation="vy"
+        )
         runs[ranks] = lammps.run_lammps(job, ranks=ranks, timeout=120)
         assert runs[ranks].neighbor_builds == 0
     v1, v2 = runs[1].velocity, runs[2].velocity

@@ -109,8 +109,9 @@ def test_automatic_supercell_is_exact_and_larger_one_agrees(fcc, fcc_ph):
 
 
 def test_full_and_compact_force_constants_agree_on_a_two_bead_cell():
-    crystal = GranularCrystal(granphon.fcc(A).repeat((2, 1, 1)),
-                              granphon.paper_glass(1e-4, 1e-4).linearize(A))
+    crystal = GranularCrystal(
+        granphon.fcc(A).repeat((2, 1, 1)), granphon.paper_glass(1e-4, 1e-4).linearize(A)
+    )
     ph = to_phonopy(crystal)
     full = supercell_force_constants(crystal, ph.supercell, compact=False)
     np.testing.assert_array_equal(full[ph.primitive.p2s_map], ph.force_constants)
@@ -134,8 +135,9 @@ def test_rigid_translation_is_free_but_uniform_rotation_is_not(fcc, fcc_ph):
     assert np.max(np.abs(translate)) < 1e-12 * scale
     # all beads rotated by w: each contact slips by delta = a n x w, the torque is
     # (a/2) n x K delta = -(a^2/2) k_s (1 - n n) w, and sum_12 (1 - n n) = 8: 4 k_s a^2
-    np.testing.assert_allclose(rotate[1], 4 * fcc.contact.k_s * A**2 * np.eye(3),
-                               rtol=1e-12, atol=1e-12 * scale)
+    np.testing.assert_allclose(
+        rotate[1], 4 * fcc.contact.k_s * A**2 * np.eye(3), rtol=1e-12, atol=1e-12 * scale
+    )
     np.testing.assert_allclose(rotate[0], 0.0, atol=1e-12 * scale)  # centrosymmetric
 
 
@@ -197,9 +199,13 @@ def test_phonopy_dos_integrates_to_six_per_bead_and_equals_granphon(hcp, hcp_ph)
     sigma_hz = 5000.0
     hcp_ph.run_mesh([6, 6, 4], is_gamma_center=True)
     top = float(hcp_ph.mesh.frequencies.max())
-    hcp_ph.run_total_dos(sigma=sigma_hz, use_tetrahedron_method=False,
-                         freq_min=-6 * sigma_hz, freq_max=top + 6 * sigma_hz,
-                         freq_pitch=sigma_hz / 10)
+    hcp_ph.run_total_dos(
+        sigma=sigma_hz,
+        use_tetrahedron_method=False,
+        freq_min=-6 * sigma_hz,
+        freq_max=top + 6 * sigma_hz,
+        freq_pitch=sigma_hz / 10,
+    )
     f, g = hcp_ph.total_dos.frequency_points, hcp_ph.total_dos.dos
     assert np.trapezoid(g, f) == pytest.approx(6 * hcp.n_beads, rel=1e-6)
     ours = density_of_states(hcp, mesh=(6, 6, 4), sigma=2 * np.pi * sigma_hz)
@@ -210,10 +216,14 @@ def test_phonopy_dos_integrates_to_six_per_bead_and_equals_granphon(hcp, hcp_ph)
 
 def test_phonopy_projected_dos_on_pseudo_atoms_is_the_translation_rotation_split(fcc, fcc_ph):
     sigma_hz = 3000.0
-    fcc_ph.run_mesh([6, 6, 6], is_gamma_center=True, with_eigenvectors=True,
-                    is_mesh_symmetry=False)
-    fcc_ph.run_projected_dos(sigma=sigma_hz, use_tetrahedron_method=False,
-                             freq_min=10 * sigma_hz, freq_max=3e5, freq_pitch=2000.0)
+    fcc_ph.run_mesh([6, 6, 6], is_gamma_center=True, with_eigenvectors=True, is_mesh_symmetry=False)
+    fcc_ph.run_projected_dos(
+        sigma=sigma_hz,
+        use_tetrahedron_method=False,
+        freq_min=10 * sigma_hz,
+        freq_max=3e5,
+        freq_pitch=2000.0,
+    )
     p = fcc_ph.projected_dos
     ours = density_of_states(fcc, mesh=6, sigma=2 * np.pi * sigma_hz)
     w = 2 * np.pi * p.frequency_points
@@ -255,6 +265,7 @@ def test_to_phonopy_needs_a_crystal():
 
 # --- band.yaml --------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def bands(fcc):
     return fcc.band_structure("GX,KL", 24)
@@ -264,9 +275,16 @@ def test_phonopy_bandplot_reads_granphon_band_yaml(bands, fcc, tmp_path):
     out = tmp_path / "band.yaml"
     write_band_yaml(bands, out, crystal=fcc)
     run = subprocess.run(
-        [sys.executable, "-c", "from phonopy.scripts.phonopy_bandplot import run; run()",
-         "--gnuplot", str(out)],
-        capture_output=True, text=True, timeout=120,
+        [
+            sys.executable,
+            "-c",
+            "from phonopy.scripts.phonopy_bandplot import run; run()",
+            "--gnuplot",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert run.returncode in (0, 1) and not run.stderr, run.stderr  # --gnuplot exits with 1
     lines = run.stdout.splitlines()
@@ -287,9 +305,17 @@ def test_phonopy_bandplot_reads_granphon_band_yaml(bands, fcc, tmp_path):
     # and its plotting mode (which also parses the segment labels) draws it
     pdf = tmp_path / "band.pdf"
     run = subprocess.run(
-        [sys.executable, "-c", "from phonopy.scripts.phonopy_bandplot import run; run()",
-         "-o", str(pdf), str(out)],
-        capture_output=True, text=True, timeout=120,
+        [
+            sys.executable,
+            "-c",
+            "from phonopy.scripts.phonopy_bandplot import run; run()",
+            "-o",
+            str(pdf),
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert run.returncode == 0, run.stderr
     assert pdf.stat().st_size > 1000

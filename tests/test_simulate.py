@@ -67,8 +67,12 @@ def test_supercell_contacts_agree_with_independent_detection(paper_contact):
 
 @pytest.mark.parametrize(
     "fixture, n_layers, direction",
-    [("fcc_crystal", 8, (1, 0, 0)), ("fcc_rolling", 8, (1, 0, 0)),
-     ("hcp_crystal", 8, (0, 0, 1)), ("hcp_crystal", 4, (1, 0, 0))],
+    [
+        ("fcc_crystal", 8, (1, 0, 0)),
+        ("fcc_rolling", 8, (1, 0, 0)),
+        ("hcp_crystal", 8, (0, 0, 1)),
+        ("hcp_crystal", 4, (1, 0, 0)),
+    ],
 )
 def test_kernel_force_equals_supercell_dynamical_matrix_at_gamma(
     fixture, n_layers, direction, request, rng
@@ -310,10 +314,14 @@ def test_hcp_basal_ridges_lie_on_hcp_branches_in_the_extended_zone(hcp_crystal):
         assert np.min(np.abs(peaks[:, None] - omega[q][None]), axis=1).max() < rd.resolution
 
 
-@pytest.mark.parametrize("name, direction, n_layers", [
-    ("bcc", (1, 0, 0), 32), ("sc", (1, 1, 0), 32),
-    ("fcc_cubic", (1, 1, 1), 30),  # ABC stacking of close-packed planes: period 3
-])
+@pytest.mark.parametrize(
+    "name, direction, n_layers",
+    [
+        ("bcc", (1, 0, 0), 32),
+        ("sc", (1, 1, 0), 32),
+        ("fcc_cubic", (1, 1, 1), 30),  # ABC stacking of close-packed planes: period 3
+    ],
+)
 def test_ridges_of_other_lattices_and_directions_lie_on_their_branches(
     name, direction, n_layers, paper_contact
 ):

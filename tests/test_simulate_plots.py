@@ -53,9 +53,26 @@ def test_map_plot_rejects_a_transposed_magnitude():
 
 def test_cli_simulate_writes_the_map_and_its_data(tmp_path, capsys):
     out, data = tmp_path / "map.png", tmp_path / "map.npz"
-    rc = main(["simulate", "fcc", "--excitation", "T", "--layers", "16", "--cross-section",
-               "1", "1", "--samples", "64", "--out", str(out), "--data", str(data),
-               "--no-progress"])
+    rc = main(
+        [
+            "simulate",
+            "fcc",
+            "--excitation",
+            "T",
+            "--layers",
+            "16",
+            "--cross-section",
+            "1",
+            "1",
+            "--samples",
+            "64",
+            "--out",
+            str(out),
+            "--data",
+            str(data),
+            "--no-progress",
+        ]
+    )
     assert rc == 0 and out.stat().st_size > 0
     saved = np.load(data)
     res = wave_propagation(gp.paper_crystal(), "T", 16, (1, 1), 64)

@@ -58,8 +58,9 @@ def test_fcc_sound_speeds_along_x_are_the_lattice_sum_closed_forms(fcc):
     expected = A * np.sqrt((k_n + k_s) / m * np.array([0.5, 0.5, 1.0]))
     np.testing.assert_allclose(c, expected, rtol=1e-12)
     # the finite difference of omega agrees (independent of the long-wave algebra)
-    np.testing.assert_allclose(long_wave_fd(fcc, [1.0, 0, 0], 1e-3 * 2 * np.pi / A), expected,
-                               rtol=1e-8)
+    np.testing.assert_allclose(
+        long_wave_fd(fcc, [1.0, 0, 0], 1e-3 * 2 * np.pi / A), expected, rtol=1e-8
+    )
 
 
 @pytest.mark.parametrize("name", ["fcc", "fcc_g", "hcp"])
@@ -135,8 +136,9 @@ def test_wave_surface_projects_onto_the_slowness_direction(fcc, hcp):
 def test_fcc_slowness_has_fourfold_symmetry_about_the_layer_normal(fcc):
     s = slowness_surface(fcc, plane="yz", npoints=361)  # x is the four-fold axis
     quarter = 90
-    np.testing.assert_allclose(s.phase_speed[:quarter], s.phase_speed[quarter : 2 * quarter],
-                               rtol=1e-10)
+    np.testing.assert_allclose(
+        s.phase_speed[:quarter], s.phase_speed[quarter : 2 * quarter], rtol=1e-10
+    )
     assert np.ptp(s.phase_speed[:, 2]) > 1e-3 * s.phase_speed[:, 2].mean()  # anisotropic
 
 

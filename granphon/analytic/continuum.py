@@ -86,10 +86,15 @@ def cosserat_fcc_x(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
     k = np.asarray(kx, float)
     k2 = k * k
     pr = np.pi * rho_b
-    A = 120 * k_s / (pr * a**3) + (3 * (k_n + 3 * k_s) / (2 * pr * a)
-                                   + 15 * (3 * g_b + g_t) / (pr * a**3)) * k2
-    disc = (A * A - 720 * (k_n + k_s) * k_s / (pr**2 * a**4) * k2
-            - 90 * (3 * g_b + g_t) * (k_n + 3 * k_s) / (pr**2 * a**4) * k2 * k2)
+    A = (
+        120 * k_s / (pr * a**3)
+        + (3 * (k_n + 3 * k_s) / (2 * pr * a) + 15 * (3 * g_b + g_t) / (pr * a**3)) * k2
+    )
+    disc = (
+        A * A
+        - 720 * (k_n + k_s) * k_s / (pr**2 * a**4) * k2
+        - 90 * (3 * g_b + g_t) * (k_n + 3 * k_s) / (pr**2 * a**4) * k2 * k2
+    )
     root = np.sqrt(np.maximum(disc, 0.0))
     return {
         "L": np.sqrt(6 * (k_n + k_s) / (pr * a)) * np.abs(k),
@@ -112,11 +117,17 @@ def enhanced_fcc_x(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
     k2 = k * k
     pr = np.pi * rho_b
     G = 3 * g_b + g_t
-    A = (120 * k_s / (pr * a**3) + ((6 * k_n - 27 * k_s) / (4 * pr * a) + 15 * G / (pr * a**3))
-         * k2 - 3 * k_s * a / (8 * pr) * k2 * k2)
-    disc = (A * A + (k_n + k_s) * k_s / (pr**2 * a**2) * (135 / 2 * k2 * k2 - 720 * k2 / a**2)
-            - 90 * G * (k_n + 3 * k_s) / (pr**2 * a**4) * k2 * k2
-            + 22.5 * k_s * G / (pr**2 * a**2) * k2**3)
+    A = (
+        120 * k_s / (pr * a**3)
+        + ((6 * k_n - 27 * k_s) / (4 * pr * a) + 15 * G / (pr * a**3)) * k2
+        - 3 * k_s * a / (8 * pr) * k2 * k2
+    )
+    disc = (
+        A * A
+        + (k_n + k_s) * k_s / (pr**2 * a**2) * (135 / 2 * k2 * k2 - 720 * k2 / a**2)
+        - 90 * G * (k_n + 3 * k_s) / (pr**2 * a**4) * k2 * k2
+        + 22.5 * k_s * G / (pr**2 * a**2) * k2**3
+    )
     root = np.sqrt(np.maximum(disc, 0.0))
     w2R = 240 * k_s / (pr * a**3) - 15 * k_s / (pr * a) * k2 + 60 * (g_b + g_t) / (pr * a**3) * k2
     return {

@@ -99,8 +99,15 @@ class DiscreteFCC:
 
     # --- construction ----------------------------------------------------------------
     @classmethod
-    def from_density(cls, diameter: float, density: float, k_n: float, k_s: float,
-                     g_b: float = 0.0, g_t: float = 0.0) -> DiscreteFCC:
+    def from_density(
+        cls,
+        diameter: float,
+        density: float,
+        k_n: float,
+        k_s: float,
+        g_b: float = 0.0,
+        g_t: float = 0.0,
+    ) -> DiscreteFCC:
         """Parameters from the bead density ``rho_b`` (kg/m^3): ``m_b = pi rho_b a^3 / 6``."""
         a = check_positive("diameter (m)", diameter)
         rho = check_positive("density (kg/m^3)", density)
@@ -162,8 +169,9 @@ class DiscreteFCC:
         equations after ``eqdispnormal`` (frictional) and before ``eqdispcohRTTR``."""
         kap = self.kappa(k_x)
         g = 80.0 * (self.g_b + self.g_t) / self.diameter**2
-        return np.sqrt((20.0 * self.k_s * (1 + np.cos(kap) ** 2) + g * np.sin(kap) ** 2)
-                       / self.mass)
+        return np.sqrt(
+            (20.0 * self.k_s * (1 + np.cos(kap) ** 2) + g * np.sin(kap) ** 2) / self.mass
+        )
 
     def tr_rt_block(self, k_x):
         """Entries ``A, B^2, C`` ((rad/s)^2, (rad/s)^4, (rad/s)^2) of the mass-weighted
@@ -196,8 +204,12 @@ class DiscreteFCC:
 
     def dispersion(self, k_x) -> dict[str, np.ndarray]:
         """All four branches: ``{"L", "TR", "RT", "R"}`` -> omega (rad/s), shape of ``k_x``."""
-        return {"L": self.omega_L(k_x), "TR": self.omega_TR(k_x),
-                "RT": self.omega_RT(k_x), "R": self.omega_R(k_x)}
+        return {
+            "L": self.omega_L(k_x),
+            "TR": self.omega_TR(k_x),
+            "RT": self.omega_RT(k_x),
+            "R": self.omega_R(k_x),
+        }
 
     # --- special points ------------------------------------------------------------
     def cutoffs(self) -> dict[str, float]:
@@ -248,8 +260,10 @@ class DiscreteFCC:
         frequency and have no expansion of this form.
         """
         if self.k_s == 0:
-            raise GranphonError("k_s = 0: the RT and R branches have no k_x^2 expansion about "
-                                "a finite omega(0); give k_s > 0")
+            raise GranphonError(
+                "k_s = 0: the RT and R branches have no k_x^2 expansion about "
+                "a finite omega(0); give k_s > 0"
+            )
         a, m, ks = self.diameter, self.mass, self.k_s
         w0 = np.sqrt(40.0 * ks / m)
         return LongWave(
@@ -266,9 +280,12 @@ class DiscreteFCC:
         (rad/m): ``{"L", "TR", "RT", "R"}`` -> omega (rad/s)."""
         k = self.kappa(k_x) * 2.0 * SQRT2 / self.diameter
         lw = self.long_wave()
-        return {"L": lw.c_L * np.abs(k), "TR": lw.c_TR * np.abs(k),
-                "RT": lw.omega_RT0 * (1 + lw.beta_RT * k**2),
-                "R": lw.omega_R0 * (1 + lw.beta_R * k**2)}
+        return {
+            "L": lw.c_L * np.abs(k),
+            "TR": lw.c_TR * np.abs(k),
+            "RT": lw.omega_RT0 * (1 + lw.beta_RT * k**2),
+            "R": lw.omega_R0 * (1 + lw.beta_R * k**2),
+        }
 
 
 def _is_fcc_star_along_x(normals: np.ndarray, tol: float = 1e-6) -> bool:

@@ -23,23 +23,39 @@ class Command:
 
         add_crystal_arguments(parser)
         p = parser.add_argument_group("path and output")
-        p.add_argument("--path", default=None,
-                       help="k-path: special-point string ('GX', 'GXWKGLUWLK', ',' for a jump) "
-                       "or 'auto' (the lattice's standard path); default: Gamma-X for fcc/sc, "
-                       "Gamma-H for bcc, Gamma-A for hcp")
+        p.add_argument(
+            "--path",
+            default=None,
+            help="k-path: special-point string ('GX', 'GXWKGLUWLK', ',' for a jump) "
+            "or 'auto' (the lattice's standard path); default: Gamma-X for fcc/sc, "
+            "Gamma-H for bcc, Gamma-A for hcp",
+        )
         p.add_argument("--points", type=int, default=300, help="number of k-points")
-        p.add_argument("--unit", default="normalized",
-                       choices=["normalized", "kHz", "Hz", "rad/s"],
-                       help="frequency axis: normalised by the longitudinal cut-off omega_L^c "
-                       "(as in the paper's figures), or cyclic frequency in kHz/Hz, or rad/s")
-        p.add_argument("--models", default=None,
-                       help="comma-separated continuum models to overlay: classical, cosserat, "
-                       "enhanced, second-gradient, or 'none'; default cosserat,enhanced")
-        p.add_argument("--color-by", default="character", choices=["character", "label", "none"],
-                       help="colour the bands by rotational fraction, by the paper's labels "
-                       "(L, TR, RT, R), or not at all")
-        add_output_arguments(p, "bands.png", "also write the bands as .csv (distance, k, "
-                             "frequency columns, SI) or .json")
+        p.add_argument(
+            "--unit",
+            default="normalized",
+            choices=["normalized", "kHz", "Hz", "rad/s"],
+            help="frequency axis: normalised by the longitudinal cut-off omega_L^c "
+            "(as in the paper's figures), or cyclic frequency in kHz/Hz, or rad/s",
+        )
+        p.add_argument(
+            "--models",
+            default=None,
+            help="comma-separated continuum models to overlay: classical, cosserat, "
+            "enhanced, second-gradient, or 'none'; default cosserat,enhanced",
+        )
+        p.add_argument(
+            "--color-by",
+            default="character",
+            choices=["character", "label", "none"],
+            help="colour the bands by rotational fraction, by the paper's labels "
+            "(L, TR, RT, R), or not at all",
+        )
+        add_output_arguments(
+            p,
+            "bands.png",
+            "also write the bands as .csv (distance, k, frequency columns, SI) or .json",
+        )
 
     @staticmethod
     def run(args) -> int:

@@ -5,23 +5,35 @@ from __future__ import annotations
 import argparse
 import os
 
-__all__ = ["add_crystal_arguments", "add_output_arguments", "check_outputs", "crystal_from_args",
-           "check_output", "save_figure"]
+__all__ = [
+    "add_crystal_arguments",
+    "add_output_arguments",
+    "check_outputs",
+    "crystal_from_args",
+    "check_output",
+    "save_figure",
+]
 
 
 def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str = "fcc") -> None:
     """Add the lattice, bead and contact-law options (SI units) to ``parser``."""
     parser.add_argument(
-        "lattice", nargs="?", default=default_lattice,
+        "lattice",
+        nargs="?",
+        default=default_lattice,
         help="packing: fcc, hcp, bcc, sc, or a structure file readable by ase.io.read "
         "(positions in m; per-bead arrays 'diameter'/'density' if present)",
     )
     g = parser.add_argument_group("beads")
     g.add_argument("--diameter", type=float, default=2e-3, help="bead diameter a (m)")
     g.add_argument("--density", type=float, default=2000.0, help="bead density rho_b (kg/m^3)")
-    g.add_argument("--orientation", default="layers", choices=["layers", "cubic"],
-                   help="FCC orientation: 'layers' (paper: x normal to the square layers) or "
-                   "'cubic' (cube edges along x, y, z)")
+    g.add_argument(
+        "--orientation",
+        default="layers",
+        choices=["layers", "cubic"],
+        help="FCC orientation: 'layers' (paper: x normal to the square layers) or "
+        "'cubic' (cube edges along x, y, z)",
+    )
     c = parser.add_argument_group(
         "contact law",
         "Hertz-Mindlin linearised from the material (default: the paper's glass beads), or "
@@ -31,18 +43,36 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
     )
     c.add_argument("--young", type=float, default=69e9, help="Young's modulus E (Pa)")
     c.add_argument("--poisson", type=float, default=0.3, help="Poisson's ratio nu, in (-1, 0.5)")
-    c.add_argument("--normal-force", dest="static_force", type=float, default=2e-3,
-                   help="static normal contact force F_N^0 (N)")
-    c.add_argument("--k-n", type=float, default=None,
-                   help="normal stiffness k_n (N/m); overrides the material")
-    c.add_argument("--k-s", type=float, default=None,
-                   help="sliding stiffness k_s (N/m); default 2(1-nu)/(2-nu) k_n")
+    c.add_argument(
+        "--normal-force",
+        dest="static_force",
+        type=float,
+        default=2e-3,
+        help="static normal contact force F_N^0 (N)",
+    )
+    c.add_argument(
+        "--k-n", type=float, default=None, help="normal stiffness k_n (N/m); overrides the material"
+    )
+    c.add_argument(
+        "--k-s",
+        type=float,
+        default=None,
+        help="sliding stiffness k_s (N/m); default 2(1-nu)/(2-nu) k_n",
+    )
     c.add_argument("--g-b", type=float, default=None, help="rolling stiffness g_b (N m/rad)")
     c.add_argument("--g-t", type=float, default=None, help="twisting stiffness g_t (N m/rad)")
-    c.add_argument("--g-b-rel", type=float, default=None,
-                   help="rolling stiffness in units of k_n a^2 (dimensionless)")
-    c.add_argument("--g-t-rel", type=float, default=None,
-                   help="twisting stiffness in units of k_s a^2 (dimensionless)")
+    c.add_argument(
+        "--g-b-rel",
+        type=float,
+        default=None,
+        help="rolling stiffness in units of k_n a^2 (dimensionless)",
+    )
+    c.add_argument(
+        "--g-t-rel",
+        type=float,
+        default=None,
+        help="twisting stiffness in units of k_s a^2 (dimensionless)",
+    )
 
 
 def crystal_from_args(args):
@@ -94,8 +124,9 @@ def add_output_arguments(group, out_default: str, data_help: str) -> None:
     """``--out`` (a figure), ``--data`` (described by ``data_help``) and ``--force``."""
     group.add_argument("--out", default=out_default, help="figure file (.png, .pdf or .svg)")
     group.add_argument("--data", default=None, help=data_help)
-    group.add_argument("--force", action="store_true", dest="overwrite",
-                       help="overwrite existing output files")
+    group.add_argument(
+        "--force", action="store_true", dest="overwrite", help="overwrite existing output files"
+    )
 
 
 def check_outputs(args, data_suffixes) -> None:

@@ -21,25 +21,52 @@ class Command:
 
         add_crystal_arguments(parser)
         p = parser.add_argument_group("mesh and output")
-        p.add_argument("--mesh", type=int, nargs="+", default=[20],
-                       help="k-points along each reciprocal vector (one or three integers)")
-        p.add_argument("--sigma", type=float, default=None,
-                       help="Gaussian width in Hz (default: 1/100 of the highest frequency)")
-        p.add_argument("--method", default="gaussian", choices=["gaussian", "histogram"],
-                       help="broadening of the sampled modes")
+        p.add_argument(
+            "--mesh",
+            type=int,
+            nargs="+",
+            default=[20],
+            help="k-points along each reciprocal vector (one or three integers)",
+        )
+        p.add_argument(
+            "--sigma",
+            type=float,
+            default=None,
+            help="Gaussian width in Hz (default: 1/100 of the highest frequency)",
+        )
+        p.add_argument(
+            "--method",
+            default="gaussian",
+            choices=["gaussian", "histogram"],
+            help="broadening of the sampled modes",
+        )
         p.add_argument("--points", type=int, default=1000, help="frequency grid points")
-        p.add_argument("--unit", default="kHz", choices=["kHz", "Hz", "rad/s", "normalized"],
-                       help="frequency axis ('normalized': by the longitudinal cut-off along "
-                       "the lattice's default path)")
-        p.add_argument("--no-symmetry", action="store_true",
-                       help="diagonalise the full mesh instead of the irreducible points")
-        add_output_arguments(p, "dos.png", "also write the DOS as CSV (omega in rad/s, f in Hz, "
-                             "DOS per Hz)")
-        p.add_argument("--slowness", default=None,
-                       help="also plot the acoustic slowness curves and wave surface to this "
-                       "figure file")
-        p.add_argument("--plane", default="xy", choices=["xy", "xz", "yz"],
-                       help="plane of directions for --slowness")
+        p.add_argument(
+            "--unit",
+            default="kHz",
+            choices=["kHz", "Hz", "rad/s", "normalized"],
+            help="frequency axis ('normalized': by the longitudinal cut-off along "
+            "the lattice's default path)",
+        )
+        p.add_argument(
+            "--no-symmetry",
+            action="store_true",
+            help="diagonalise the full mesh instead of the irreducible points",
+        )
+        add_output_arguments(
+            p, "dos.png", "also write the DOS as CSV (omega in rad/s, f in Hz, DOS per Hz)"
+        )
+        p.add_argument(
+            "--slowness",
+            default=None,
+            help="also plot the acoustic slowness curves and wave surface to this figure file",
+        )
+        p.add_argument(
+            "--plane",
+            default="xy",
+            choices=["xy", "xz", "yz"],
+            help="plane of directions for --slowness",
+        )
 
     @staticmethod
     def run(args) -> int:
@@ -68,8 +95,14 @@ class Command:
         mesh = args.mesh * 3 if len(args.mesh) == 1 else args.mesh
         crystal = crystal_from_args(args)
         sigma = None if args.sigma is None else 2 * np.pi * args.sigma
-        dos = density_of_states(crystal, mesh=mesh, sigma=sigma, method=args.method,
-                                npoints=args.points, symmetry=not args.no_symmetry)
+        dos = density_of_states(
+            crystal,
+            mesh=mesh,
+            sigma=sigma,
+            method=args.method,
+            npoints=args.points,
+            symmetry=not args.no_symmetry,
+        )
         omega_ref = None
         if args.unit == "normalized":
             from granphon.bands import DEFAULT_PATHS
@@ -86,14 +119,27 @@ class Command:
             fontsize="small",
         )
         save_figure(fig, args.out)
-        print(f"wrote {args.out}  (integral {dos.integral():.6f} = 6 x {crystal.n_beads} "
-              "modes per cell)")
+        print(
+            f"wrote {args.out}  (integral {dos.integral():.6f} = 6 x {crystal.n_beads} "
+            "modes per cell)"
+        )
         if args.data:
-            table = np.column_stack([dos.omega, dos.frequency, dos.per_hz("total"),
-                                     dos.per_hz("translational"), dos.per_hz("rotational")])
-            np.savetxt(args.data, table, delimiter=",", comments="",
-                       header="omega_rad_per_s,f_Hz,dos_per_Hz,translational_per_Hz,"
-                       "rotational_per_Hz")
+            table = np.column_stack(
+                [
+                    dos.omega,
+                    dos.frequency,
+                    dos.per_hz("total"),
+                    dos.per_hz("translational"),
+                    dos.per_hz("rotational"),
+                ]
+            )
+            np.savetxt(
+                args.data,
+                table,
+                delimiter=",",
+                comments="",
+                header="omega_rad_per_s,f_Hz,dos_per_Hz,translational_per_Hz,rotational_per_Hz",
+            )
             print(f"wrote {args.data}")
         if args.slowness:
             from granphon.velocity import slowness_surface

@@ -18,12 +18,19 @@ class Command:
 
     @staticmethod
     def add_arguments(parser) -> None:
-        parser.add_argument("--out", default="docs/figures",
-                            help="existing directory to write the PNG files and summary.md")
-        parser.add_argument("--no-simulation", action="store_true",
-                            help="skip the time-domain simulation maps (the slow part)")
-        parser.add_argument("--force", action="store_true",
-                            help="overwrite figures already in the directory")
+        parser.add_argument(
+            "--out",
+            default="docs/figures",
+            help="existing directory to write the PNG files and summary.md",
+        )
+        parser.add_argument(
+            "--no-simulation",
+            action="store_true",
+            help="skip the time-domain simulation maps (the slow part)",
+        )
+        parser.add_argument(
+            "--force", action="store_true", help="overwrite figures already in the directory"
+        )
 
     @staticmethod
     def run(args) -> int:

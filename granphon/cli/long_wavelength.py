@@ -22,12 +22,22 @@ class Command:
 
         add_crystal_arguments(parser)
         g = parser.add_argument_group("comparison")
-        g.add_argument("--direction", default="1,0,0",
-                       help="Cartesian propagation direction, e.g. 1,0,0 or 1,1,1 (any length)")
-        g.add_argument("--models", default="classical,cosserat,enhanced,second-gradient",
-                       help="comma-separated continuum models")
-        g.add_argument("--ka-max", type=float, default=0.04,
-                       help="largest sampled k a (dimensionless) of the fits")
+        g.add_argument(
+            "--direction",
+            default="1,0,0",
+            help="Cartesian propagation direction, e.g. 1,0,0 or 1,1,1 (any length)",
+        )
+        g.add_argument(
+            "--models",
+            default="classical,cosserat,enhanced,second-gradient",
+            help="comma-separated continuum models",
+        )
+        g.add_argument(
+            "--ka-max",
+            type=float,
+            default=0.04,
+            help="largest sampled k a (dimensionless) of the fits",
+        )
         g.add_argument("--markdown", action="store_true", help="print a Markdown table")
 
     @staticmethod
@@ -40,7 +50,9 @@ class Command:
         lw = long_wavelength(crystal, args.direction, models=names, ka_max=args.ka_max)
         c = crystal.contact
         d = ", ".join(f"{x:.4g}" for x in lw.direction)
-        print(f"# {args.lattice}, direction ({d}), a = {lw.diameter:.4g} m, k_n = {c.k_n:.5g} "
-              f"N/m, k_s = {c.k_s:.5g} N/m, g_b = {c.g_b:.4g}, g_t = {c.g_t:.4g} N m/rad")
+        print(
+            f"# {args.lattice}, direction ({d}), a = {lw.diameter:.4g} m, k_n = {c.k_n:.5g} "
+            f"N/m, k_s = {c.k_s:.5g} N/m, g_b = {c.g_b:.4g}, g_t = {c.g_t:.4g} N m/rad"
+        )
         print(lw.table("markdown" if args.markdown else "text"))
         return 0

@@ -23,38 +23,76 @@ class Command:
 
         add_crystal_arguments(parser)
         s = parser.add_argument_group("simulation")
-        s.add_argument("--excitation", default="L", choices=["L", "T", "R"],
-                       help="kick of the second layer: L velocity along the propagation "
-                       "direction, T transverse velocity, R angular velocity and rotation "
-                       "about the propagation direction")
+        s.add_argument(
+            "--excitation",
+            default="L",
+            choices=["L", "T", "R"],
+            help="kick of the second layer: L velocity along the propagation "
+            "direction, T transverse velocity, R angular velocity and rotation "
+            "about the propagation direction",
+        )
         s.add_argument("--layers", type=int, default=200, help="number of layers")
-        s.add_argument("--cross-section", type=int, nargs=2, default=(4, 4),
-                       metavar=("C1", "C2"),
-                       help="repetitions of the two in-plane lattice vectors")
+        s.add_argument(
+            "--cross-section",
+            type=int,
+            nargs=2,
+            default=(4, 4),
+            metavar=("C1", "C2"),
+            help="repetitions of the two in-plane lattice vectors",
+        )
         s.add_argument("--samples", type=int, default=2048, help="number of time samples")
         s.add_argument("--sample-dt", type=float, default=1e-6, help="sampling interval (s)")
-        s.add_argument("--dt", type=float, default=None,
-                       help="integration step (s); default: chosen from the highest frequency")
-        s.add_argument("--direction", type=float, nargs=3, default=(1.0, 0.0, 0.0),
-                       metavar=("X", "Y", "Z"),
-                       help="propagation direction (Cartesian), normal to lattice planes")
-        s.add_argument("--amplitude", type=float, default=1e-5,
-                       help="kick velocity (m/s); matters only with --nonlinear")
-        s.add_argument("--nonlinear", action="store_true",
-                       help="Hertz normal force around the static overlap (from --young, "
-                       "--poisson, --normal-force) instead of the linear spring")
+        s.add_argument(
+            "--dt",
+            type=float,
+            default=None,
+            help="integration step (s); default: chosen from the highest frequency",
+        )
+        s.add_argument(
+            "--direction",
+            type=float,
+            nargs=3,
+            default=(1.0, 0.0, 0.0),
+            metavar=("X", "Y", "Z"),
+            help="propagation direction (Cartesian), normal to lattice planes",
+        )
+        s.add_argument(
+            "--amplitude",
+            type=float,
+            default=1e-5,
+            help="kick velocity (m/s); matters only with --nonlinear",
+        )
+        s.add_argument(
+            "--nonlinear",
+            action="store_true",
+            help="Hertz normal force around the static overlap (from --young, "
+            "--poisson, --normal-force) instead of the linear spring",
+        )
         o = parser.add_argument_group("output")
-        o.add_argument("--component", default=None,
-                       help="signal to transform: 'kinetic' (default, every branch weighted "
-                       "by its kinetic energy) or e.g. v_l, v_t1, w_l, r_l, v_x, w_z")
-        o.add_argument("--unit", default="kHz", choices=["kHz", "Hz", "rad/s", "normalized"],
-                       help="frequency axis")
-        o.add_argument("--k-unit", default="rad/m", choices=["rad/m", "normalized"],
-                       help="wave-number axis: rad/m or k d / pi (d the layer spacing)")
-        o.add_argument("--dynamic-range", type=float, default=4.0,
-                       help="decades of FFT magnitude shown")
-        add_output_arguments(o, "map.png", "also write the map as .npz (k in rad/m, omega in "
-                             "rad/s, magnitude)")
+        o.add_argument(
+            "--component",
+            default=None,
+            help="signal to transform: 'kinetic' (default, every branch weighted "
+            "by its kinetic energy) or e.g. v_l, v_t1, w_l, r_l, v_x, w_z",
+        )
+        o.add_argument(
+            "--unit",
+            default="kHz",
+            choices=["kHz", "Hz", "rad/s", "normalized"],
+            help="frequency axis",
+        )
+        o.add_argument(
+            "--k-unit",
+            default="rad/m",
+            choices=["rad/m", "normalized"],
+            help="wave-number axis: rad/m or k d / pi (d the layer spacing)",
+        )
+        o.add_argument(
+            "--dynamic-range", type=float, default=4.0, help="decades of FFT magnitude shown"
+        )
+        add_output_arguments(
+            o, "map.png", "also write the map as .npz (k in rad/m, omega in rad/s, magnitude)"
+        )
         o.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
     @staticmethod
@@ -77,17 +115,34 @@ class Command:
             c = crystal.contact
             nonlinear = HertzMindlin(args.young, args.poisson, args.static_force, c.g_b, c.g_t)
         res = wave_propagation(
-            crystal, args.excitation, args.layers, tuple(args.cross_section), args.samples,
-            args.sample_dt, direction=args.direction, amplitude=args.amplitude, dt=args.dt,
-            nonlinear=nonlinear, progress=False if args.no_progress else None,
+            crystal,
+            args.excitation,
+            args.layers,
+            tuple(args.cross_section),
+            args.samples,
+            args.sample_dt,
+            direction=args.direction,
+            amplitude=args.amplitude,
+            dt=args.dt,
+            nonlinear=nonlinear,
+            progress=False if args.no_progress else None,
         )
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         c = crystal.contact
-        title = (f"{args.lattice}, {args.excitation} kick: {res.supercell.n_beads} beads, "
-                 f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad"
-                 + (", Hertz" if res.nonlinear else ""))
-        plot_simulation(res, args.component, ax, unit=args.unit, k_unit=args.k_unit,
-                        dynamic_range=args.dynamic_range, title=title)
+        title = (
+            f"{args.lattice}, {args.excitation} kick: {res.supercell.n_beads} beads, "
+            f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad"
+            + (", Hertz" if res.nonlinear else "")
+        )
+        plot_simulation(
+            res,
+            args.component,
+            ax,
+            unit=args.unit,
+            k_unit=args.k_unit,
+            dynamic_range=args.dynamic_range,
+            title=title,
+        )
         save_figure(fig, args.out)
         if args.data:
             k, omega, mag = res.dispersion(args.component)
@@ -96,8 +151,11 @@ class Command:
             f"{res.supercell.n_beads} beads, {res.n_samples} samples, dt = {res.dt:.4g} s "
             f"({res.substeps} steps/sample), integration {res.elapsed:.2f} s "
             f"({res.bead_steps_per_second:.3g} bead-steps/s), relative energy drift "
-            + (f"(total energy) {res.energy.drift('total'):.2e}" if res.nonlinear else
-               f"(leapfrog invariant) {res.energy.drift('shadow'):.2e}")
+            + (
+                f"(total energy) {res.energy.drift('total'):.2e}"
+                if res.nonlinear
+                else f"(leapfrog invariant) {res.energy.drift('shadow'):.2e}"
+            )
             + f"; "
             f"wrote {args.out}" + (f" and {args.data}" if args.data else "")
         )

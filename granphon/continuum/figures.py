@@ -12,17 +12,21 @@ __all__ = ["make_figures"]
 
 A, RHO_B = 2e-3, 2000.0
 #: The paper's contact cases: frictional, and G_B = K_N a^2 r, G_T = K_S a^2 r.
-CASES = (("frictional", 0.0), (r"$G_B = K_N a^2/10$, $G_T = K_S a^2/10$", 0.1),
-         (r"$G_B = K_N a^2$, $G_T = K_S a^2$", 1.0))
+CASES = (
+    ("frictional", 0.0),
+    (r"$G_B = K_N a^2/10$, $G_T = K_S a^2/10$", 0.1),
+    (r"$G_B = K_N a^2$, $G_T = K_S a^2$", 1.0),
+)
 
 
 def _crystal(rel: float, lattice: str = "fcc"):
     import granphon as gp
 
     law = gp.paper_glass().linearize(A)
-    return gp.GranularCrystal(gp.lattice(lattice, A, RHO_B),
-                              gp.LinearContact(law.k_n, law.k_s, rel * law.k_n * A**2,
-                                               rel * law.k_s * A**2))
+    return gp.GranularCrystal(
+        gp.lattice(lattice, A, RHO_B),
+        gp.LinearContact(law.k_n, law.k_s, rel * law.k_n * A**2, rel * law.k_s * A**2),
+    )
 
 
 def _comparison(name: str, path: str, npoints: int = 200):
@@ -39,18 +43,21 @@ def _comparison(name: str, path: str, npoints: int = 200):
         bs = cr.band_structure("GX", npoints)
         ref = bs.omega_ref if ref is None else ref  # omega_L^c, the same in every case
         plot_bands(bs, ax, unit="normalized", omega_ref=ref, color_by=None, linewidth=1.4)
-        overlay_models(ax, bs, [model(name, cr)], unit="normalized", omega_ref=ref,
-                       legend=False)
-        overlay_long_wave(ax, bs, cr, names=("discrete", name), unit="normalized",
-                          omega_ref=ref, legend=False)
+        overlay_models(ax, bs, [model(name, cr)], unit="normalized", omega_ref=ref, legend=False)
+        overlay_long_wave(
+            ax, bs, cr, names=("discrete", name), unit="normalized", omega_ref=ref, legend=False
+        )
         ax.plot([], [], "k-", label="discrete")
         ax.set_title(title, fontsize="medium")
         ax.set_xticks(ax.get_xticks(), [r"$\Gamma$", r"X  ($k_x a = \pi\sqrt{2}$)"])
         ax.set_ylim(0, 1.05 * max(ax.get_ylim()[1], 1.6))
         ax.set_xlabel(r"wave vector $k_x$ along $\Gamma$-X")
     axes[0].legend(loc="lower right", fontsize="small")
-    fig.suptitle(f"FCC along x: discrete (black) vs {model(name, _crystal(0)).title} model; "
-                 r"frequencies normalised by $\omega_L^c = \sqrt{8(K_N+K_S)/m}$", y=1.0)
+    fig.suptitle(
+        f"FCC along x: discrete (black) vs {model(name, _crystal(0)).title} model; "
+        r"frequencies normalised by $\omega_L^c = \sqrt{8(K_N+K_S)/m}$",
+        y=1.0,
+    )
     fig.tight_layout()
     return fig
 
@@ -66,13 +73,17 @@ def _path_figure():
     bs = cr.band_structure("GXWKGLUWLK", 300)
     fig, ax = plt.subplots(figsize=(10, 5))
     plot_bands(bs, ax, unit="normalized", color_by=None, linewidth=1.3)
-    overlay_models(ax, bs, [model(n, cr) for n in MODELS if n != "classical"],
-                   unit="normalized", legend=False)
+    overlay_models(
+        ax, bs, [model(n, cr) for n in MODELS if n != "classical"], unit="normalized", legend=False
+    )
     ax.plot([], [], "k-", label="discrete")
     ax.legend(loc="upper right", fontsize="small")
     ax.set_ylim(0, 2.0)
-    ax.set_title(r"FCC, $G_B = K_N a^2/10$, $G_T = K_S a^2/10$: discrete bands and the "
-                 "micropolar models on the full path", fontsize="medium")
+    ax.set_title(
+        r"FCC, $G_B = K_N a^2/10$, $G_T = K_S a^2/10$: discrete bands and the "
+        "micropolar models on the full path",
+        fontsize="medium",
+    )
     fig.tight_layout()
     return fig
 
@@ -83,10 +94,15 @@ def _directions_figure():
     from granphon.continuum import long_wavelength
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
-    setups = (("fcc", "FCC: x (normal to square layers) to y (in-layer neighbour)",
-               lambda t: (np.cos(t), np.sin(t), 0.0)),
-              ("bcc", "BCC: [100] to [110]", lambda t: (np.cos(t), np.sin(t), 0.0)),
-              ("hcp", "HCP: a axis (x) to c axis (z)", lambda t: (np.cos(t), 0.0, np.sin(t))))
+    setups = (
+        (
+            "fcc",
+            "FCC: x (normal to square layers) to y (in-layer neighbour)",
+            lambda t: (np.cos(t), np.sin(t), 0.0),
+        ),
+        ("bcc", "BCC: [100] to [110]", lambda t: (np.cos(t), np.sin(t), 0.0)),
+        ("hcp", "HCP: a axis (x) to c axis (z)", lambda t: (np.cos(t), 0.0, np.sin(t))),
+    )
     theta = np.linspace(0, np.pi / 2, 31)
     for ax, (lat, title, d) in zip(axes, setups, strict=True):
         cr = _crystal(0.0, lat)
@@ -97,19 +113,38 @@ def _directions_figure():
                 rows[m].append([320 * b.beta for b in lw.branches[m][3:]])
         deg = np.degrees(theta)
         for b in range(3):
-            ax.plot(deg, np.array(rows["discrete"])[:, b], "k-", lw=1.5,
-                    label="discrete" if b == 0 else None)
-            ax.plot(deg[::2], np.array(rows["enhanced"])[::2, b], "o", color="#D55E00", ms=4,
-                    mfc="none", label="enhanced micropolar" if b == 0 else None)
-            ax.plot(deg, np.array(rows["cosserat"])[:, b], "--", color="#0072B2",
-                    label="Cosserat" if b == 0 else None)
+            ax.plot(
+                deg,
+                np.array(rows["discrete"])[:, b],
+                "k-",
+                lw=1.5,
+                label="discrete" if b == 0 else None,
+            )
+            ax.plot(
+                deg[::2],
+                np.array(rows["enhanced"])[::2, b],
+                "o",
+                color="#D55E00",
+                ms=4,
+                mfc="none",
+                label="enhanced micropolar" if b == 0 else None,
+            )
+            ax.plot(
+                deg,
+                np.array(rows["cosserat"])[:, b],
+                "--",
+                color="#0072B2",
+                label="Cosserat" if b == 0 else None,
+            )
         ax.set_title(title, fontsize="medium")
         ax.set_xlabel("direction angle (degrees)")
         ax.set_ylabel(r"$320\,\beta$ in $\omega \approx \omega_0 (1 + \beta (ka)^2)$")
         ax.axhline(0, color="0.8", lw=0.8, zorder=0)
     axes[0].legend(loc="best", fontsize="small")
-    fig.suptitle("Curvature of the three rotational branches at k -> 0 (frictional, "
-                 "paper's glass beads)", y=1.0)
+    fig.suptitle(
+        "Curvature of the three rotational branches at k -> 0 (frictional, paper's glass beads)",
+        y=1.0,
+    )
     fig.tight_layout()
     return fig
 
@@ -131,10 +166,12 @@ def make_figures(outdir: str = "docs/figures", progress: bool = True) -> list[st
     from tqdm.auto import tqdm
 
     os.makedirs(outdir, exist_ok=True)
-    jobs = (("continuum_cosserat_fcc_x.png", lambda: _comparison("cosserat", "GX")),
-            ("continuum_enhanced_fcc_x.png", lambda: _comparison("enhanced", "GX")),
-            ("continuum_models_fcc_path.png", _path_figure),
-            ("continuum_curvature_directions.png", _directions_figure))
+    jobs = (
+        ("continuum_cosserat_fcc_x.png", lambda: _comparison("cosserat", "GX")),
+        ("continuum_enhanced_fcc_x.png", lambda: _comparison("enhanced", "GX")),
+        ("continuum_models_fcc_path.png", _path_figure),
+        ("continuum_curvature_directions.png", _directions_figure),
+    )
     out = []
     for fname, job in tqdm(jobs, desc="continuum figures", disable=not progress):
         fig = job()

@@ -30,8 +30,7 @@ from ..dynamics import as_kpoints
 from ..errors import GranphonError
 from .models import ContinuumInstabilityWarning, model
 
-__all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction",
-           "DEFAULT_MODELS"]
+__all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction", "DEFAULT_MODELS"]
 
 DEFAULT_MODELS = ("classical", "cosserat", "enhanced", "second-gradient")
 
@@ -135,6 +134,7 @@ class LongWavelength:
         head = ["branch", "quantity"] + names
         rows = []
         for b, d in enumerate(self.branches["discrete"]):
+
             def cell(name, attr, scale=1.0, b=b):
                 lst = self.branches[name]
                 if b >= len(lst):
@@ -186,13 +186,25 @@ def _limits(q, omega, vec6, labels, rotational: bool, a: float, unstable=None):
         bad = bool(unstable[:, b].any()) if unstable is not None else False
         if b < 3:
             c, c2 = _fit(q, omega[:, b] / q)
-            out.append(BranchLimit("acoustic", str(labels[b]), float(c), 0.0, float(c2),
-                                   float(c2 / (c * a * a)) if c != 0 else float("nan"), bad))
+            out.append(
+                BranchLimit(
+                    "acoustic",
+                    str(labels[b]),
+                    float(c),
+                    0.0,
+                    float(c2),
+                    float(c2 / (c * a * a)) if c != 0 else float("nan"),
+                    bad,
+                )
+            )
         else:
             w0, w2 = _fit(q, omega[:, b])
             beta = w2 / (w0 * a * a) if w0 != 0 else float("nan")
-            out.append(BranchLimit("optical", str(labels[b]), float("nan"), float(w0),
-                                   float(w2), float(beta), bad))
+            out.append(
+                BranchLimit(
+                    "optical", str(labels[b]), float("nan"), float(w0), float(w2), float(beta), bad
+                )
+            )
     return out
 
 
@@ -213,8 +225,9 @@ def _pair(ref6: np.ndarray, vec6: np.ndarray, groups) -> np.ndarray:
     return perm
 
 
-def long_wavelength(crystal, direction, models=DEFAULT_MODELS, ka_max: float = 0.04,
-                    npoints: int = 8) -> LongWavelength:
+def long_wavelength(
+    crystal, direction, models=DEFAULT_MODELS, ka_max: float = 0.04, npoints: int = 8
+) -> LongWavelength:
     """Compare the k -> 0 behaviour of the discrete model and continuum models.
 
     Parameters
@@ -281,6 +294,7 @@ def long_wavelength(crystal, direction, models=DEFAULT_MODELS, ka_max: float = 0
             vec = np.concatenate([vec, np.zeros_like(vec)], axis=0)
         perm = _pair(ref6, vec, [range(3), range(3, 6)])
         om = sol.omega[:, perm]
-        branches[mod.name] = _limits(q, om, vec[:, perm], sol.labels[0][perm],
-                                     mod.micropolar, a, sol.unstable[:, perm])
+        branches[mod.name] = _limits(
+            q, om, vec[:, perm], sol.labels[0][perm], mod.micropolar, a, sol.unstable[:, perm]
+        )
     return LongWavelength(n_hat, a, branches, ka, extra=extra)

@@ -362,11 +362,13 @@ def model(name: str, crystal) -> ContinuumModel:
     """Build the continuum model ``name`` ("classical", "cosserat", "enhanced",
     "second-gradient") of ``crystal`` (a GranularCrystal or ConstitutiveTensors)."""
     key = name.strip().lower() if isinstance(name, str) else name
-    aliases = {"enhanced-micropolar": "enhanced", "second_gradient": "second-gradient",
-               "secondgradient": "second-gradient", "sg": "second-gradient"}
+    aliases = {
+        "enhanced-micropolar": "enhanced",
+        "second_gradient": "second-gradient",
+        "secondgradient": "second-gradient",
+        "sg": "second-gradient",
+    }
     key = aliases.get(key, key)
     if key not in MODELS:
-        raise GranphonError(
-            f"unknown continuum model {name!r}: choose one of {', '.join(MODELS)}"
-        )
+        raise GranphonError(f"unknown continuum model {name!r}: choose one of {', '.join(MODELS)}")
     return MODELS[key](crystal)

@@ -92,8 +92,7 @@ def read_extxyz(filename, index=None):
     import ase.io
 
     try:
-        images = ase.io.read(str(filename), index=":" if index is None else index,
-                             format="extxyz")
+        images = ase.io.read(str(filename), index=":" if index is None else index, format="extxyz")
     except FileNotFoundError:
         raise GranphonError(f"no such file: {str(filename)!r}") from None
     except Exception as exc:  # noqa: BLE001 - ASE's parser raises many types

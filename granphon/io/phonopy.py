@@ -243,8 +243,9 @@ def supercell_force_constants(crystal, supercell, compact: bool = True) -> np.nd
     def lookup(u, T):
         k = key(u, reduce(T))
         pos = np.searchsorted(sorted_keys, k)
-        if np.any(pos >= len(sorted_keys)) or np.any(sorted_keys[np.minimum(pos, len(keys) - 1)]
-                                                     != k):
+        if np.any(pos >= len(sorted_keys)) or np.any(
+            sorted_keys[np.minimum(pos, len(keys) - 1)] != k
+        ):
             raise GranphonError("internal error: a contact image is missing from the supercell")
         return order[pos]
 
@@ -301,11 +302,15 @@ def _refuse(what: str, why: str, instead: str):
     return method
 
 
-_NO_SYM = "the force constants are exact from the contact law, and phonopy's symmetrisation " \
-    "imposes a translational sum rule on the rotation pseudo-atoms and treats rotations " \
+_NO_SYM = (
+    "the force constants are exact from the contact law, and phonopy's symmetrisation "
+    "imposes a translational sum rule on the rotation pseudo-atoms and treats rotations "
     "as polar vectors (they are axial)"
-_THZ = "phonopy's thermal and amplitude routines assume THz, eV and Angstrom, while this " \
+)
+_THZ = (
+    "phonopy's thermal and amplitude routines assume THz, eV and Angstrom, while this "
     "object works in SI with frequencies in Hz"
+)
 
 
 class GranularPhonopy(Phonopy):
@@ -316,37 +321,49 @@ class GranularPhonopy(Phonopy):
     """
 
     symmetrize_force_constants = _refuse(
-        "symmetrize_force_constants", _NO_SYM, "use the force constants as set")
+        "symmetrize_force_constants", _NO_SYM, "use the force constants as set"
+    )
     symmetrize_force_constants_by_space_group = _refuse(
-        "symmetrize_force_constants_by_space_group", _NO_SYM, "use the force constants "
-        "as set")
+        "symmetrize_force_constants_by_space_group", _NO_SYM, "use the force constants as set"
+    )
     produce_force_constants = _refuse(
-        "produce_force_constants", "the force constants come from the contact law",
-        "build the object with granphon.io.phonopy.to_phonopy(crystal)")
+        "produce_force_constants",
+        "the force constants come from the contact law",
+        "build the object with granphon.io.phonopy.to_phonopy(crystal)",
+    )
     generate_displacements = _refuse(
-        "generate_displacements", "the force constants come from the contact law, no "
-        "displaced supercells are needed", "use ph.force_constants as set")
+        "generate_displacements",
+        "the force constants come from the contact law, no displaced supercells are needed",
+        "use ph.force_constants as set",
+    )
     auto_band_structure = _refuse(
-        "auto_band_structure", "seekpath standardises (re-orients) the pseudo-atom cell, "
+        "auto_band_structure",
+        "seekpath standardises (re-orients) the pseudo-atom cell, "
         "so its labels do not match the crystal's orientation",
         "use crystal.band_structure(path) or ph.run_band_structure with paths from "
-        "granphon.io.phonopy.k_to_q")
+        "granphon.io.phonopy.k_to_q",
+    )
     run_irreps = _refuse(
-        "run_irreps", "phonopy's characters treat the rotation pseudo-atoms as polar "
-        "vectors, but rotations are axial", "classify modes with crystal.modes(k)")
+        "run_irreps",
+        "phonopy's characters treat the rotation pseudo-atoms as polar "
+        "vectors, but rotations are axial",
+        "classify modes with crystal.modes(k)",
+    )
     set_irreps = run_irreps
     run_thermal_properties = _refuse("run_thermal_properties", _THZ, "not available")
     run_thermal_displacements = _refuse("run_thermal_displacements", _THZ, "not available")
     run_thermal_displacement_matrices = _refuse(
-        "run_thermal_displacement_matrices", _THZ, "not available")
+        "run_thermal_displacement_matrices", _THZ, "not available"
+    )
     run_modulations = _refuse("run_modulations", _THZ, "use crystal.modes(k)")
     init_random_displacements = _refuse("init_random_displacements", _THZ, "not available")
-    init_dynamic_structure_factor = _refuse(
-        "init_dynamic_structure_factor", _THZ, "not available")
+    init_dynamic_structure_factor = _refuse("init_dynamic_structure_factor", _THZ, "not available")
     save = _refuse(
-        "save", "phonopy.yaml would not keep the SI unit factor nor these guards "
-        "(phonopy.load would reload a plain Phonopy)", "save the packing with "
-        "granphon.io.ase.write_extxyz and rebuild with to_phonopy")
+        "save",
+        "phonopy.yaml would not keep the SI unit factor nor these guards "
+        "(phonopy.load would reload a plain Phonopy)",
+        "save the packing with granphon.io.ase.write_extxyz and rebuild with to_phonopy",
+    )
 
     def _search_symmetry(self) -> None:
         # The supercell's space group only serves force-constant symmetrisation and
@@ -491,7 +508,8 @@ def _segments(bs) -> list[tuple[np.ndarray, str, str]]:
     tol = 1e-9 * max(1.0, float(np.max(np.abs(d))) if N else 1.0)
     ktol = 1e-9 * max(1.0, float(np.max(np.abs(k))) if N else 1.0)
     jumps = [
-        i for i in range(1, N)
+        i
+        for i in range(1, N)
         if abs(d[i] - d[i - 1]) <= tol and np.linalg.norm(k[i] - k[i - 1]) > ktol
     ]
     bounds = [0, *jumps, N]
@@ -524,8 +542,14 @@ def _join(values, fmt: str) -> str:
     return ", ".join(format(float(v), fmt) for v in values)
 
 
-def write_band_yaml(band_structure, filename="band.yaml", force: bool = False,
-                    unit: str = "Hz", crystal=None, eigenvectors: bool = False) -> None:
+def write_band_yaml(
+    band_structure,
+    filename="band.yaml",
+    force: bool = False,
+    unit: str = "Hz",
+    crystal=None,
+    eigenvectors: bool = False,
+) -> None:
     """Write a granphon band structure as phonopy's ``band.yaml``.
 
     ``phonopy-bandplot band.yaml`` (and ``phonopy-bandplot --gnuplot``) read it.
@@ -587,14 +611,14 @@ def write_band_yaml(band_structure, filename="band.yaml", force: bool = False,
     if eigenvectors:
         vecs = getattr(bs, "eigenvectors", None)
         if vecs is None:
-            raise GranphonError("this band structure carries no eigenvectors: pass "
-                                "eigenvectors=False")
+            raise GranphonError(
+                "this band structure carries no eigenvectors: pass eigenvectors=False"
+            )
         vecs = np.asarray(vecs)
     rec = np.linalg.inv(cell).T  # rows: reciprocal vectors without 2 pi, 1/m
     nq = sum(len(s[0]) for s in segs)
     lines = [
-        "# written by granphon: a granular crystal (each bead = 2 pseudo-atoms, 6 bands per "
-        "bead)",
+        "# written by granphon: a granular crystal (each bead = 2 pseudo-atoms, 6 bands per bead)",
         f"# frequency unit: {unit} (cyclic, omega / 2 pi); distance and reciprocal_lattice in "
         "1/m without 2 pi; q-position fractional",
         "frequency_unit: " + unit,

@@ -10,5 +10,13 @@ from .continuum import overlay_long_wave, overlay_models
 from .dos import plot_dos, plot_slowness
 from .maps import plot_dispersion_map, plot_simulation
 
-__all__ = ["frequency_axis", "plot_bands", "overlay_models", "overlay_long_wave", "plot_dos",
-           "plot_slowness", "plot_dispersion_map", "plot_simulation"]
+__all__ = [
+    "frequency_axis",
+    "plot_bands",
+    "overlay_models",
+    "overlay_long_wave",
+    "plot_dos",
+    "plot_slowness",
+    "plot_dispersion_map",
+    "plot_simulation",
+]

@@ -122,8 +122,9 @@ def plot_bands(
             lc.set_array(c)
         elif color_by == "label":
             lab = bs.labels[:-1, b][joined]
-            lc = LineCollection(seg, colors=[LABEL_COLORS.get(s, "k") for s in lab],
-                                linewidth=linewidth)
+            lc = LineCollection(
+                seg, colors=[LABEL_COLORS.get(s, "k") for s in lab], linewidth=linewidth
+            )
         else:
             lc = LineCollection(seg, colors="k", linewidth=linewidth)
         ax.add_collection(lc)
@@ -143,7 +144,10 @@ def plot_bands(
     if color_by == "label" and legend:
         present = [s for s in ("L", "TR", "RT", "R", "T", "W") if np.any(bs.labels == s)]
         ax.legend(
-            [Line2D([], [], color=LABEL_COLORS[s], lw=2) for s in present], present,
-            loc="best", fontsize="small", title="mode",
+            [Line2D([], [], color=LABEL_COLORS[s], lw=2) for s in present],
+            present,
+            loc="best",
+            fontsize="small",
+            title="mode",
         )
     return ax

@@ -29,8 +29,15 @@ def _frequency_axis():
     return frequency_axis
 
 
-def overlay_models(ax, bs, models, unit: str = "normalized", omega_ref: float | None = None,
-                   legend: bool = True, styles: dict | None = None):
+def overlay_models(
+    ax,
+    bs,
+    models,
+    unit: str = "normalized",
+    omega_ref: float | None = None,
+    legend: bool = True,
+    styles: dict | None = None,
+):
     """Draw each continuum model's ``omega(bs.kpts)`` against ``bs.distance``.
 
     Parameters
@@ -80,8 +87,9 @@ def overlay_models(ax, bs, models, unit: str = "normalized", omega_ref: float | 
         first = None
         for b in range(y.shape[1]):
             for seg in np.split(np.arange(len(x)), breaks):
-                (line,) = ax.plot(x[seg], y[seg, b], **style,
-                                  label=label if first is None else None)
+                (line,) = ax.plot(
+                    x[seg], y[seg, b], **style, label=label if first is None else None
+                )
                 first = first or line
         handles.append(first)
     if legend:
@@ -104,9 +112,17 @@ def long_wave_curves(lw, q: np.ndarray, name: str = "discrete") -> np.ndarray:
     return np.stack(cols, axis=1)
 
 
-def overlay_long_wave(ax, bs, crystal, names=("discrete",), unit: str = "normalized",
-                      omega_ref: float | None = None, qa_max: float = 1.5,
-                      styles: dict | None = None, legend: bool = True):
+def overlay_long_wave(
+    ax,
+    bs,
+    crystal,
+    names=("discrete",),
+    unit: str = "normalized",
+    omega_ref: float | None = None,
+    qa_max: float = 1.5,
+    styles: dict | None = None,
+    legend: bool = True,
+):
     """Draw the long-wavelength approximations (phase speed, ``omega_0 (1 + beta (ka)^2)``)
     of the discrete model and/or continuum models on every path segment that starts or
     ends at Gamma, up to ``|k| a = qa_max``.
@@ -122,9 +138,11 @@ def overlay_long_wave(ax, bs, crystal, names=("discrete",), unit: str = "normali
     kn = np.linalg.norm(bs.kpts, axis=1)
     x = np.asarray(bs.distance)
     at_gamma = np.flatnonzero(kn < 1e-9 / a)
-    default = {"discrete": {"color": "#CC0000", "ls": "--", "lw": 1.3},
-               "cosserat": {"color": "#0072B2", "ls": "none", "marker": ".", "ms": 3},
-               "enhanced": {"color": "#D55E00", "ls": "none", "marker": ".", "ms": 3}}
+    default = {
+        "discrete": {"color": "#CC0000", "ls": "--", "lw": 1.3},
+        "cosserat": {"color": "#0072B2", "ls": "none", "marker": ".", "ms": 3},
+        "enhanced": {"color": "#D55E00", "ls": "none", "marker": ".", "ms": 3},
+    }
     labelled = set()
     models = [n for n in names if n != "discrete"]
     for g in at_gamma:
@@ -136,9 +154,17 @@ def overlay_long_wave(ax, bs, crystal, names=("discrete",), unit: str = "normali
             step = 1 if idx[0] == g else -1
             piece = [g]
             i = g + step
-            while 0 <= i < len(x) and kn[i] > 0 and (len(piece) < 2 or np.allclose(
-                    np.cross(bs.kpts[i], bs.kpts[piece[1]]), 0,
-                    atol=1e-9 * kn[i] * kn[piece[1]])) and x[i] != x[i - step]:
+            while (
+                0 <= i < len(x)
+                and kn[i] > 0
+                and (
+                    len(piece) < 2
+                    or np.allclose(
+                        np.cross(bs.kpts[i], bs.kpts[piece[1]]), 0, atol=1e-9 * kn[i] * kn[piece[1]]
+                    )
+                )
+                and x[i] != x[i - step]
+            ):
                 piece.append(i)
                 i += step
             piece = np.array(piece)

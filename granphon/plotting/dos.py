@@ -24,8 +24,14 @@ _DOS_LABEL = {
 }
 
 
-def plot_dos(dos, ax=None, unit: str = "kHz", omega_ref: float | None = None,
-             split: bool = True, vertical: bool = False):
+def plot_dos(
+    dos,
+    ax=None,
+    unit: str = "kHz",
+    omega_ref: float | None = None,
+    split: bool = True,
+    vertical: bool = False,
+):
     """Plot a :class:`granphon.dos.DensityOfStates`.
 
     Parameters
@@ -123,11 +129,13 @@ def plot_slowness(surface, ax=None, kind: str = "slowness"):
     ax.set_aspect("equal")
     ax.axhline(0, color="0.8", lw=0.6, zorder=0)
     ax.axvline(0, color="0.8", lw=0.6, zorder=0)
-    title = {"slowness": "slowness curves", "wave": "wave (ray) surface",
-             "speed": "phase speed"}[kind]
+    title = {"slowness": "slowness curves", "wave": "wave (ray) surface", "speed": "phase speed"}[
+        kind
+    ]
     ax.set_title(f"acoustic {title}, long-wavelength limit", fontsize="medium")
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3,
-              frameon=False)
+    ax.legend(
+        fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False
+    )
     return ax
 
 

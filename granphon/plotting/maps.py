@@ -76,16 +76,24 @@ def plot_dispersion_map(
 
     k, omega, mag = as_map(k, omega, magnitude)
     if not dynamic_range > 0:
-        raise GranphonError(f"dynamic_range must be a positive number of decades, got "
-                            f"{dynamic_range!r}")
+        raise GranphonError(
+            f"dynamic_range must be a positive number of decades, got {dynamic_range!r}"
+        )
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4.5))
     x, xlabel = _k_axis(k, k_unit, layer_spacing)
     y, ylabel = frequency_axis(omega, unit, omega_ref)
     top = float(np.max(mag)) if np.max(mag) > 0 else 1.0
     rel = np.clip(mag / top, 10.0**-dynamic_range, None)
-    mesh = ax.pcolormesh(x, y, rel, shading="nearest", cmap=cmap,
-                         norm=LogNorm(vmin=10.0**-dynamic_range, vmax=1.0), rasterized=True)
+    mesh = ax.pcolormesh(
+        x,
+        y,
+        rel,
+        shading="nearest",
+        cmap=cmap,
+        norm=LogNorm(vmin=10.0**-dynamic_range, vmax=1.0),
+        rasterized=True,
+    )
     ax.set_xlim(x[0], x[-1])
     ax.set_ylim(0, y[-1])
     ax.set_xlabel(xlabel)
@@ -96,9 +104,18 @@ def plot_dispersion_map(
     return ax
 
 
-def overlay_branches(ax, k, omega_branches, unit: str = "kHz", k_unit: str = "rad/m",
-                     layer_spacing: float | None = None, omega_ref: float | None = None,
-                     label: str = "discrete model", color: str = "#00d27a", **kwargs):
+def overlay_branches(
+    ax,
+    k,
+    omega_branches,
+    unit: str = "kHz",
+    k_unit: str = "rad/m",
+    layer_spacing: float | None = None,
+    omega_ref: float | None = None,
+    label: str = "discrete model",
+    color: str = "#00d27a",
+    **kwargs,
+):
     """Draw dispersion branches ``omega_branches`` (n_k, n_b) rad/s at ``k`` (n_k,) rad/m
     as dashed lines (the paper's green curves); returns the first line (for legends)."""
     x, _ = _k_axis(k, k_unit, layer_spacing)
@@ -156,11 +173,22 @@ def plot_simulation(
         omega_ref = float(np.max(np.where(is_l, modes.omega, 0.0)))
         if omega_ref <= 0:
             omega_ref = float(w_fine.max())
-    ax = plot_dispersion_map(k, omega, mag, ax=ax, unit=unit, k_unit=k_unit, layer_spacing=d,
-                             omega_ref=omega_ref, dynamic_range=dynamic_range, **kwargs)
+    ax = plot_dispersion_map(
+        k,
+        omega,
+        mag,
+        ax=ax,
+        unit=unit,
+        k_unit=k_unit,
+        layer_spacing=d,
+        omega_ref=omega_ref,
+        dynamic_range=dynamic_range,
+        **kwargs,
+    )
     if branches:
-        overlay_branches(ax, k_fine, w_fine, unit=unit, k_unit=k_unit, layer_spacing=d,
-                         omega_ref=omega_ref)
+        overlay_branches(
+            ax, k_fine, w_fine, unit=unit, k_unit=k_unit, layer_spacing=d, omega_ref=omega_ref
+        )
         ax.legend(loc="upper left", fontsize="small", framealpha=0.8)
     top = min(omega[-1], ylim_margin * float(w_fine.max()))
     ax.set_ylim(0, frequency_axis(np.array([top]), unit, omega_ref)[0][0])

@@ -110,8 +110,9 @@ class EnergyHistory:
         return float(np.max(np.abs(e - e[0])) / abs(e[0]))
 
 
-def choose_time_step(omega_max: float, sample_dt: float, n_samples: int,
-                     accuracy: float = 0.5) -> tuple[float, int]:
+def choose_time_step(
+    omega_max: float, sample_dt: float, n_samples: int, accuracy: float = 0.5
+) -> tuple[float, int]:
     """Verlet step (s) and steps per sample for an accurate dispersion map.
 
     The step divides ``sample_dt`` and keeps the Verlet frequency shift of the fastest
@@ -164,8 +165,13 @@ def _check_excitation(excitation) -> None:
         )
 
 
-def initial_state(excitation, sc: LayeredSupercell, amplitude: float = 1e-5,
-                  polarization=None, omega_max: float | None = None):
+def initial_state(
+    excitation,
+    sc: LayeredSupercell,
+    amplitude: float = 1e-5,
+    polarization=None,
+    omega_max: float | None = None,
+):
     """Initial displacements and velocities of every bead for an excitation.
 
     Parameters are those of :func:`wave_propagation` (``sc`` the supercell,
@@ -182,8 +188,10 @@ def initial_state(excitation, sc: LayeredSupercell, amplitude: float = 1e-5,
         omega_max = supercell_omega_max(sc)
     _check_excitation(excitation)
     if isinstance(excitation, InitialState):
-        return (_per_bead(excitation.displacement, sc, "displacement"),
-                _per_bead(excitation.velocity, sc, "velocity"))
+        return (
+            _per_bead(excitation.displacement, sc, "displacement"),
+            _per_bead(excitation.velocity, sc, "velocity"),
+        )
     kind = excitation.upper()
     q0 = np.zeros((sc.n_beads, 6))
     v0 = np.zeros((sc.n_beads, 6))
@@ -278,8 +286,12 @@ class WavePropagation:
                 "or x, y, z)"
             )
         q, axis = component.split("_")
-        data = {"v": self.velocity, "w": self.angular_velocity, "u": self.displacement,
-                "r": self.rotation}[q]
+        data = {
+            "v": self.velocity,
+            "w": self.angular_velocity,
+            "u": self.displacement,
+            "r": self.rotation,
+        }[q]
         return data @ self._frame(axis)
 
     def default_component(self) -> str:
@@ -294,8 +306,7 @@ class WavePropagation:
         W = np.asarray(omega, float)
         return 2.0 / self.dt * np.sin(np.clip(W * self.dt / 2, 0.0, np.pi / 2))
 
-    def dispersion(self, component: str | None = None, window="hann",
-                   correct_verlet: bool = False):
+    def dispersion(self, component: str | None = None, window="hann", correct_verlet: bool = False):
         """2D-FFT dispersion map (see :func:`dispersion_map`).
 
         Parameters
@@ -336,8 +347,9 @@ class WavePropagation:
                 total = weight * mag**2 if total is None else total + weight * mag**2
         return k, omega, np.sqrt(total)
 
-    def ridges(self, component: str | None = None, window="hann", correct_verlet: bool = False,
-               **kwargs) -> Ridges:
+    def ridges(
+        self, component: str | None = None, window="hann", correct_verlet: bool = False, **kwargs
+    ) -> Ridges:
         """Ridges of :meth:`dispersion` (peak frequencies per k, per branch where
         separable); keyword arguments go to :func:`find_ridges`.  The static content
         below 1.5 frequency bins is ignored.  ``correct_verlet`` maps the peak
@@ -346,9 +358,13 @@ class WavePropagation:
         kwargs.setdefault("omega_min", 1.5 * omega[1])
         r = find_ridges(k, omega, mag, **kwargs)
         if correct_verlet:
-            r = Ridges(k=r.k, omega=self.verlet_to_physical(r.omega),
-                       bin_omega=self.verlet_to_physical(r.bin_omega), magnitude=r.magnitude,
-                       resolution=r.resolution)
+            r = Ridges(
+                k=r.k,
+                omega=self.verlet_to_physical(r.omega),
+                bin_omega=self.verlet_to_physical(r.bin_omega),
+                magnitude=r.magnitude,
+                resolution=r.resolution,
+            )
         return r
 
     def branches(self, k=None) -> tuple[np.ndarray, np.ndarray]:
@@ -385,8 +401,9 @@ def _layer_average(sc: LayeredSupercell):
         return average
     import scipy.sparse as sp
 
-    mat = sp.csr_array((1.0 / counts[sc.layer], (sc.layer, np.arange(sc.n_beads))),
-                       shape=(sc.n_layers, sc.n_beads))
+    mat = sp.csr_array(
+        (1.0 / counts[sc.layer], (sc.layer, np.arange(sc.n_beads))), shape=(sc.n_layers, sc.n_beads)
+    )
 
     def average(x, out):  # x (..., N, 6) -> out (..., n_layers, 6)
         for i in np.ndindex(x.shape[:-2]):

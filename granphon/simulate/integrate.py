@@ -66,11 +66,17 @@ class LinearKernel:
             # thread (a multi-threaded BLAS loses time to synchronisation, badly so on a
             # busy machine) and a chunk of the gather buffer stays in cache.
             rows = int(max(64, min(1024, 2**19 // W.size)))
-            self.chunks.append([
-                (self.index[b][i:i + rows], self.buffers[b][i:i + rows],
-                 self.buffers[b][i:i + rows].reshape(-1, W.shape[0]), self.acc[b][i:i + rows])
-                for i in range(0, self.n_cells, rows)
-            ])
+            self.chunks.append(
+                [
+                    (
+                        self.index[b][i : i + rows],
+                        self.buffers[b][i : i + rows],
+                        self.buffers[b][i : i + rows].reshape(-1, W.shape[0]),
+                        self.acc[b][i : i + rows],
+                    )
+                    for i in range(0, self.n_cells, rows)
+                ]
+            )
         if self.n_basis == 1:
             self.acc[0] = None
 
@@ -82,7 +88,7 @@ class LinearKernel:
             take, matmul = q.take, np.matmul
             for idx, buf, flat, _ in self.chunks[0]:
                 take(idx, axis=0, out=buf, mode="clip")
-                matmul(flat, W, out=out[rows:rows + len(idx)])
+                matmul(flat, W, out=out[rows : rows + len(idx)])
                 rows += len(idx)
             return out
         out3 = out.reshape(self.n_cells, self.n_basis, 6)
@@ -94,12 +100,12 @@ class LinearKernel:
             out3[:, b, :] = self.acc[b]
         return out
 
-
     def stepper(self, q: np.ndarray, s: np.ndarray, a: np.ndarray):
         """A function doing one leapfrog step in place: ``q += s``, ``a = kernel(q)``,
         ``s += a`` (``s = dt v`` and ``a = dt^2 M^-1 f`` when ``scale = dt^2``); for
         one-bead cells the kick is fused into the chunk loop while the chunk is in cache."""
         if self.n_basis != 1 or type(self) is not LinearKernel:
+
             def step():
                 np.add(q, s, out=q)
                 self(q, a)
@@ -110,7 +116,7 @@ class LinearKernel:
         parts, rows = [], 0
         for idx, buf, flat, _ in self.chunks[0]:
             n = len(idx)
-            parts.append((idx, buf, flat, a[rows:rows + n], s[rows:rows + n]))
+            parts.append((idx, buf, flat, a[rows : rows + n], s[rows : rows + n]))
             rows += n
         take, matmul, add = q.take, np.matmul, np.add
 
@@ -157,8 +163,12 @@ class HertzKernel(LinearKernel):
             ids = supercell.contact_ids[b]
             # equal beads of the same basis diameter (HertzMindlin.normal_force_at)
             diam = 4.0 * con.r_i[ids] * con.r_j[ids] / (con.r_i[ids] + con.r_j[ids])  # 4 R*
-            delta0 = np.array([hertz.overlap(2 * ri, 2 * rj)
-                               for ri, rj in zip(con.r_i[ids], con.r_j[ids], strict=True)])
+            delta0 = np.array(
+                [
+                    hertz.overlap(2 * ri, 2 * rj)
+                    for ri, rj in zip(con.r_i[ids], con.r_j[ids], strict=True)
+                ]
+            )
             self.normals.append(np.ascontiguousarray(con.normal[ids]))
             self.params.append((delta0, con.k_n[ids], diam))
             self.cscale.append(-scale * minv[b])
@@ -171,7 +181,7 @@ class HertzKernel(LinearKernel):
             Nm = np.zeros((6 * (1 + C), C))
             for c in range(C):
                 Nm[0:3, c] = self.normals[b][c]
-                Nm[6 * (1 + c):6 * (1 + c) + 3, c] = -self.normals[b][c]
+                Nm[6 * (1 + c) : 6 * (1 + c) + 3, c] = -self.normals[b][c]
             self.nmat.append(Nm)
         self.corr = np.empty((self.n_cells, 3))
 

@@ -37,6 +37,7 @@ def as_map(k, omega, magnitude):
         )
     return k, omega, mag
 
+
 #: Time windows applied before the FFT (``None`` or ``"boxcar"``: no window).
 WINDOWS = ("hann", "boxcar", None)
 
@@ -121,8 +122,10 @@ def dispersion_map(samples, layer_spacing: float, sample_dt: float, window="hann
             f"{n_l} layers are too few for a spatial FFT: use at least {MIN_LAYERS}"
         )
     if not np.all(np.isfinite(s)):
-        raise GranphonError("samples contain NaN or infinite values: the simulation diverged or "
-                            "the data are corrupt")
+        raise GranphonError(
+            "samples contain NaN or infinite values: the simulation diverged or "
+            "the data are corrupt"
+        )
     d = check_positive("layer_spacing (m)", layer_spacing)
     dt = check_positive("sample_dt (s)", sample_dt)
     P = _fold_power(s.astype(float), window)
@@ -169,8 +172,15 @@ class Ridges:
         return np.sum(np.isfinite(self.omega), axis=1)
 
 
-def find_ridges(k, omega, magnitude, threshold: float = 0.02, max_peaks: int = 6,
-                min_separation: int = 3, omega_min: float = 0.0) -> Ridges:
+def find_ridges(
+    k,
+    omega,
+    magnitude,
+    threshold: float = 0.02,
+    max_peaks: int = 6,
+    min_separation: int = 3,
+    omega_min: float = 0.0,
+) -> Ridges:
     """Extract the ridges of a dispersion map: local maxima in frequency at each k.
 
     At each wave number, local maxima stronger than ``threshold`` times the strongest

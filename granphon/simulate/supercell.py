@@ -182,9 +182,7 @@ class LayeredSupercell:
         an independent :class:`~granphon.GranularCrystal` of it."""
         from ase import Atoms
 
-        atoms = Atoms(
-            "X" * self.n_beads, positions=self.positions, cell=self.cell, pbc=True
-        )
+        atoms = Atoms("X" * self.n_beads, positions=self.positions, cell=self.cell, pbc=True)
         for name in ("diameter", "density"):
             atoms.set_array(name, self.crystal.atoms.arrays[name][self.basis])
         return atoms
