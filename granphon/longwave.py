@@ -1,0 +1,237 @@
+"""The long-wave limit on the whole zero-frequency space of ``D(0)`` (method of long waves).
+
+Expanding the mass-scaled dynamical matrix of :mod:`granphon.dynamics` (phase
+``exp(i k.D_e)``, the branch vectors of the contacts) about ``k = 0`` along a unit
+direction ``n``, ``k = q n``,
+
+    D(q n) = D_0 + i q R(n) - q^2 S(n) / 2 + O(q^3),
+    R(n) = sum_e (n.D_e) H_e / sqrt(M_i M_j),   S(n) = sum_e (n.D_e)^2 H_e / sqrt(M_i M_j),
+
+every eigenvector of ``D_0`` with eigenvalue zero starts a branch.  The rigid
+translations always do; a frictional packing whose contacts join two sublattices
+(diamond, zinc blende, rock salt of two sizes) has three more: "gear" modes in which
+touching beads counter-rotate (``r_i w_i = -r_j w_j``), so that no contact slides.
+With ``P`` an orthonormal basis of the null space and ``G`` the pseudo-inverse of
+``D_0`` on its complement, second-order degenerate perturbation theory (static
+condensation of every other mode) gives ``omega^2 = q^2 eig Gamma(n) + O(q^3)``,
+
+    Gamma(n) = P^T [-S(n)/2 + R(n) G R(n)] P       ((m/s)^2, n0 x n0),
+
+provided the first-order term ``P^T R(n) P`` vanishes (it must, in a stable packing:
+it would make ``omega^2`` negative for one sign of ``q``).  The square roots of the
+eigenvalues of ``Gamma`` are the initial slopes ``d omega / d q`` of every branch
+that leaves ``omega = 0``; their eigenvectors, ``P`` times those of ``Gamma``, carry the
+character (translational / rotational, longitudinal / axial) of each branch.  With
+only the three translations in the null space this is the acoustic (Christoffel)
+tensor of :func:`granphon.velocity.acoustic_tensor`; projecting onto the
+translations alone when gear modes exist (as a pseudo-inverse of ``D_0`` would do)
+gives wrong speeds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .dynamics import as_kpoints, mode_character, mode_labels
+from .errors import GranphonError
+
+if TYPE_CHECKING:
+    from .crystal import GranularCrystal
+
+__all__ = ["LongWaveBranches", "long_wave_branches", "long_wave_expansion", "zero_modes"]
+
+#: Eigenvalues of ``D(0)`` below this fraction of its largest one count as zero.
+ZERO_TOLERANCE = 1e-10
+
+
+@dataclass(frozen=True)
+class LongWaveExpansion:
+    """``D(q n) = D_0 + i q R(n) - q^2 S(n)/2`` in Cartesian components.
+
+    Attributes
+    ----------
+    d0 : ndarray (6n, 6n)
+        ``D(0)``, real symmetric, (rad/s)^2.
+    r : ndarray (3, 6n, 6n)
+        ``R_c``, real antisymmetric, (rad/s)^2 m; ``R(n) = sum_c n_c R_c``.
+    s : ndarray (3, 3, 6n, 6n)
+        ``S_cd``, real symmetric, (rad/s)^2 m^2; ``S(n) = sum_cd n_c n_d S_cd``.
+    """
+
+    d0: np.ndarray
+    r: np.ndarray
+    s: np.ndarray
+
+
+def _scatter(crystal: GranularCrystal, weights: np.ndarray) -> np.ndarray:
+    """``sum_e weights[m, e] H_e / sqrt(M_i M_j)`` placed at bead pair (i_e, j_e).
+
+    ``weights`` (m, E) -> (m, 6n, 6n).
+    """
+    c = crystal.contacts
+    n = crystal.n_beads
+    inv = 1.0 / np.sqrt(crystal.mass_vector.reshape(n, 6))
+    blocks = crystal.offsite * inv[c.i][:, :, None] * inv[c.j][:, None, :]
+    out = np.zeros((len(weights), n, n, 6, 6))
+    for m, w in enumerate(weights):  # at most 10 weight rows (1 + 3 + 6 components)
+        np.add.at(out[m], (c.i, c.j), w[:, None, None] * blocks)
+    return out.transpose(0, 1, 3, 2, 4).reshape(len(weights), 6 * n, 6 * n)
+
+
+def long_wave_expansion(crystal: GranularCrystal) -> LongWaveExpansion:
+    """The Taylor coefficients of ``D(k)`` about ``k = 0`` (module docstring)."""
+    n = crystal.n_beads
+    vec = crystal.contacts.vector
+    inv = 1.0 / np.sqrt(crystal.mass_vector.reshape(n, 6))
+    onsite = crystal.onsite * inv[:, :, None] * inv[:, None, :]
+    weights = np.concatenate(
+        [
+            np.ones((1, len(vec))),
+            vec.T,
+            (vec[:, :, None] * vec[:, None, :]).reshape(-1, 9).T,
+        ]
+    )
+    parts = _scatter(crystal, weights)
+    d0 = parts[0].copy()
+    idx = np.arange(n)
+    d0.reshape(n, 6, n, 6)[idx, :, idx, :] += onsite
+    d0 = 0.5 * (d0 + d0.T)
+    return LongWaveExpansion(d0, parts[1:4], parts[4:].reshape(3, 3, 6 * n, 6 * n))
+
+
+def zero_modes(crystal: GranularCrystal, tolerance: float = ZERO_TOLERANCE) -> np.ndarray:
+    """Orthonormal basis of the null space of ``D(0)``: (6n, n0) mass-weighted columns.
+
+    ``n0 = 3`` for an ordinary crystal (the rigid translations); gear modes and
+    mechanisms add columns.  Zero means below ``tolerance`` times the largest
+    eigenvalue.
+    """
+    return _null_space(long_wave_expansion(crystal).d0, tolerance)
+
+
+def _null_space(d0: np.ndarray, tolerance: float) -> np.ndarray:
+    lam, vec = np.linalg.eigh(d0)
+    scale = max(float(np.abs(lam).max()), 1e-300)
+    return vec[:, np.abs(lam) <= tolerance * scale]
+
+
+@dataclass(frozen=True)
+class LongWaveBranches:
+    """Every branch that leaves ``omega = 0`` at ``k = 0`` along one direction.
+
+    Attributes (n0 = dimension of the null space of ``D(0)``)
+    --------------------------------------------------------
+    direction : ndarray (3,)
+        Unit propagation direction (Cartesian).
+    speed : ndarray (n0,)
+        Initial slopes ``d omega / d|k|`` (m/s), ascending; phase and group speed
+        along ``direction`` as ``k -> 0``.  Zero for a mechanism (a branch that stays
+        at zero frequency to this order).
+    polarization : ndarray (6n, n0)
+        Mass-weighted unit eigenvectors at ``k -> 0`` (columns).
+    translational, longitudinal, axial : ndarray (n0,)
+        Mode character as in :class:`granphon.dynamics.Modes`.
+    labels : ndarray of str (n0,)
+        ``L``, ``TR``, ``RT`` or ``R``.
+    n_rigid : int
+        Rigid translations among them (3 in a 3D-periodic packing).
+    """
+
+    direction: np.ndarray
+    speed: np.ndarray
+    polarization: np.ndarray
+    translational: np.ndarray
+    longitudinal: np.ndarray
+    axial: np.ndarray
+    labels: np.ndarray
+    n_rigid: int = 3
+
+    @property
+    def n_zero(self) -> int:
+        """Number of zero-frequency modes at ``k = 0`` (dimension of the null space)."""
+        return len(self.speed)
+
+    @property
+    def acoustic(self) -> np.ndarray:
+        """Mask of the branches whose character is mainly translational."""
+        return self.translational >= 0.5
+
+    def __repr__(self) -> str:
+        rows = [f"long-wave branches along {np.round(self.direction, 4).tolist()}:"]
+        rows += [
+            f"  {lab:<2}  {c:12.5g} m/s  translational {t:.3f}"
+            for lab, c, t in zip(self.labels, self.speed, self.translational, strict=True)
+        ]
+        return "\n".join(rows)
+
+
+def _unit(direction: ArrayLike) -> np.ndarray:
+    d = as_kpoints(direction, "direction")
+    if d.shape != (3,):
+        raise GranphonError(f"direction must be one 3-vector (Cartesian), got shape {d.shape}")
+    norm = float(np.linalg.norm(d))
+    if norm == 0:
+        raise GranphonError("direction must be a non-zero vector (any length)")
+    return d / norm
+
+
+def long_wave_branches(
+    crystal: GranularCrystal,
+    direction: ArrayLike,
+    tolerance: float = ZERO_TOLERANCE,
+) -> LongWaveBranches:
+    """Slopes and character of every branch leaving ``omega = 0`` along ``direction``.
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    direction : array_like (3,)
+        Cartesian propagation direction (any length).
+    tolerance : float
+        Relative size of an eigenvalue of ``D(0)`` that counts as zero.
+
+    Raises
+    ------
+    GranphonError
+        The first-order term ``P^T R(n) P`` does not vanish or ``Gamma`` has a
+        negative eigenvalue: the packing is unstable at long wavelengths.
+    """
+    n = _unit(direction)
+    exp = long_wave_expansion(crystal)
+    P = _null_space(exp.d0, tolerance)
+    R = np.einsum("c,cxy->xy", n, exp.r)
+    S = np.einsum("c,d,cdxy->xy", n, n, exp.s)
+    first = P.T @ R @ P
+    second = P.T @ S @ P
+    scale = max(float(np.abs(second).max()), 1e-300)
+    if np.abs(first).max(initial=0.0) > 1e-6 * np.sqrt(scale * np.abs(exp.d0).max()):
+        raise GranphonError(
+            "the zero modes of D(0) couple at first order in k: the packing is unstable at "
+            "long wavelengths (check the contacts and stiffnesses)"
+        )
+    lam0, vec0 = np.linalg.eigh(exp.d0)
+    keep = np.abs(lam0) > tolerance * max(float(np.abs(lam0).max()), 1e-300)
+    G = (vec0[:, keep] / lam0[keep]) @ vec0[:, keep].T
+    gamma = -0.5 * second + P.T @ R @ G @ R @ P
+    gamma = 0.5 * (gamma + gamma.T)
+    lam, vec = np.linalg.eigh(gamma)
+    if np.any(lam < -1e-8 * max(float(np.abs(lam).max()), 1e-300)):
+        raise GranphonError(
+            "the long-wave matrix on the zero modes of D(0) is not positive: the packing is "
+            "unstable against some long-wavelength deformation; check the contacts"
+        )
+    pol = P @ vec
+    trans, longi, axial = (x[0] for x in mode_character(pol[None], n[None]))
+    return LongWaveBranches(
+        direction=n,
+        speed=np.sqrt(np.clip(lam, 0.0, None)),
+        polarization=pol,
+        translational=trans,
+        longitudinal=longi,
+        axial=axial,
+        labels=mode_labels(trans, longi, axial),
+    )
