@@ -15,7 +15,7 @@ import re
 
 import numpy as np
 import pytest
-from conftest import A, PAPER_LAW, RHO
+from conftest import PAPER_LAW, RHO, A
 
 import granphon as gp
 import granphon.continuum

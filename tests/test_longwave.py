@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from ase import Atoms
 from ase.build import bulk
-from conftest import A, PAPER_LAW, RHO
+from conftest import PAPER_LAW, RHO, A
 
 import granphon as gp
 from granphon.longwave import long_wave_branches, zero_modes

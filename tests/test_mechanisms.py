@@ -1,9 +1,8 @@
 """Mechanisms: zero-frequency branches at k != 0 are found, counted and explained."""
 
 import numpy as np
-import pytest
 from ase import Atoms
-from conftest import A, PAPER_LAW, RHO
+from conftest import PAPER_LAW, RHO, A
 
 import granphon as gp
 from granphon.mechanisms import network_span, zero_mode_report
