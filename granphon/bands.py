@@ -20,6 +20,7 @@ import numpy as np
 
 from .build import length_scale
 from .errors import GranphonError, check_int
+from .units import convert_frequency
 
 __all__ = ["BandStructure", "band_path", "band_structure", "connect_bands", "DEFAULT_PATHS"]
 
@@ -115,7 +116,7 @@ def band_path(crystal, path="auto", npoints: int = 200):
             names.append(current)
         if sum(len(s) for s in names) < 2:
             raise GranphonError("an explicit path needs at least two points")
-        spec = ",".join("".join(s) if all(len(x) == 1 for x in s) else "".join(s) for s in names)
+        spec = ",".join("".join(s) for s in names)
         bp = cell.bandpath(spec, npoints=npoints, special_points=special)
     return BandPath(crystal.atoms.cell, bp.kpts, bp.special_points, bp.path)
 
@@ -236,18 +237,17 @@ class BandStructure:
     @property
     def frequency(self) -> np.ndarray:
         """Cyclic frequencies ``omega / 2 pi`` in Hz, (N, nb)."""
-        return self.omega / (2 * np.pi)
+        return convert_frequency(self.omega, "Hz")
 
     def to_ase(self, unit: str = "kHz"):
         """An :class:`ase.spectrum.band_structure.BandStructure` holding the
-        frequencies (sorted per point) in ``unit`` ("Hz", "kHz" or "rad/s") as its
+        frequencies (sorted per point) in ``unit`` (one of
+        :data:`granphon.units.FREQUENCY_UNITS`: "rad/s", "Hz", "kHz", "THz") as its
         "energies", so ``bs.plot()`` and ``ase band-structure`` work."""
         from ase.spectrum.band_structure import BandStructure as AseBS
 
-        factor = {"Hz": 1 / (2 * np.pi), "kHz": 1e-3 / (2 * np.pi), "rad/s": 1.0}.get(unit)
-        if factor is None:
-            raise GranphonError(f"unknown unit {unit!r}: use 'Hz', 'kHz' or 'rad/s'")
-        return AseBS(self.path, np.sort(self.omega, axis=1)[None] * factor, reference=0.0)
+        energies = convert_frequency(np.sort(self.omega, axis=1)[None], unit)
+        return AseBS(self.path, energies, reference=0.0)
 
     def write_band_yaml(self, filename: str = "band.yaml", force: bool = False, **kwargs):
         """Write phonopy's ``band.yaml`` (frequencies in Hz) so ``phonopy-bandplot`` reads

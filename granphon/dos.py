@@ -32,6 +32,7 @@ import numpy as np
 
 from .build import length_scale
 from .errors import GranphonError, check_int
+from .units import convert_frequency, frequency_factor
 
 __all__ = ["DensityOfStates", "density_of_states", "irreducible_mesh", "mesh_kpoints"]
 
@@ -113,12 +114,12 @@ class DensityOfStates:
     @property
     def frequency(self) -> np.ndarray:
         """The grid as cyclic frequency ``omega / 2 pi`` in Hz."""
-        return self.omega / (2 * np.pi)
+        return convert_frequency(self.omega, "Hz")
 
     def per_hz(self, part: str = "total") -> np.ndarray:
         """DOS in states per Hz per cell (``2 pi g(omega)``), on :attr:`frequency`."""
         self.integral(part)  # validates the name
-        return 2 * np.pi * getattr(self, part)
+        return getattr(self, part) / frequency_factor("Hz")
 
 
 def _mesh(mesh) -> tuple:

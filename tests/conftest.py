@@ -5,11 +5,12 @@ import pytest
 matplotlib.use("Agg")
 
 import granphon as gp  # noqa: E402
+from granphon import paper  # noqa: E402
 
-A = 2e-3  # paper's bead diameter (m)
-RHO = 2000.0  # paper's glass density (kg/m^3)
+A = paper.DIAMETER  # paper's bead diameter (m)
+RHO = paper.DENSITY  # paper's glass density (kg/m^3)
 #: The paper's linearised glass contact (Sec. IV): k_n = 2.051e5 N/m, k_s = 1.689e5 N/m.
-PAPER_LAW = gp.HertzMindlin(69e9, 0.3, 2e-3).linearize(A)
+PAPER_LAW = paper.paper_contact()
 KN, KS = PAPER_LAW.k_n, PAPER_LAW.k_s
 
 
@@ -25,10 +26,9 @@ def fcc_crystal(paper_contact):
 
 
 @pytest.fixture(scope="session")
-def fcc_rolling(paper_contact):
-    c = paper_contact
-    law = gp.LinearContact(c.k_n, c.k_s, c.k_n * A**2 / 10, c.k_s * A**2 / 10)
-    return gp.GranularCrystal(gp.fcc(A, RHO), law)
+def fcc_rolling():
+    """The paper's rolling case (a): G_B = K_N a^2/10, G_T = K_S a^2/10."""
+    return gp.paper_crystal(rel=0.1)
 
 
 @pytest.fixture(scope="session")

@@ -19,8 +19,6 @@ import numpy as np
 import granphon as gp
 from granphon.continuum import long_wavelength
 
-A, RHO_B = 2e-3, 2000.0
-LAW = gp.paper_glass().linearize(A)
 CASES = {"frictional": 0.0, "G = K a^2/10": 0.1}
 DIRECTIONS = {
     "fcc": ["1,0,0", "0,1,0", "1,1,0", "0,1,1", "1,1,1", "0.3,0.5,0.8"],
@@ -32,8 +30,8 @@ MODELS = ("classical", "cosserat", "enhanced", "second-gradient")
 
 
 def crystal(lattice, rel):
-    law = gp.LinearContact(LAW.k_n, LAW.k_s, rel * LAW.k_n * A**2, rel * LAW.k_s * A**2)
-    return gp.GranularCrystal(gp.lattice(lattice, A, RHO_B), law)
+    """The paper's beads in ``lattice``, G_B = rel K_N a^2, G_T = rel K_S a^2."""
+    return gp.paper_crystal(rel=rel, lattice=lattice)
 
 
 def fmt(values, digits=4):

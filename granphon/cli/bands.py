@@ -19,7 +19,11 @@ class Command:
 
     @staticmethod
     def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments, add_output_arguments
+        from granphon.cli.common import (
+            add_crystal_arguments,
+            add_output_arguments,
+            add_unit_argument,
+        )
 
         add_crystal_arguments(parser)
         p = parser.add_argument_group("path and output")
@@ -31,12 +35,11 @@ class Command:
             "Gamma-H for bcc, Gamma-A for hcp",
         )
         p.add_argument("--points", type=int, default=300, help="number of k-points")
-        p.add_argument(
-            "--unit",
-            default="normalized",
-            choices=["normalized", "kHz", "Hz", "rad/s"],
-            help="frequency axis: normalised by the longitudinal cut-off omega_L^c "
-            "(as in the paper's figures), or cyclic frequency in kHz/Hz, or rad/s",
+        add_unit_argument(
+            p,
+            "normalized",
+            "frequency axis: normalised by the longitudinal cut-off omega_L^c "
+            "(as in the paper's figures), or cyclic frequency in kHz/Hz/THz, or rad/s",
         )
         p.add_argument(
             "--models",
@@ -59,14 +62,11 @@ class Command:
 
     @staticmethod
     def run(args) -> int:
-        import matplotlib
-
-        matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
         from granphon.bands import DEFAULT_PATHS
-        from granphon.cli.common import check_outputs, crystal_from_args, save_figure
-        from granphon.plotting import plot_bands
+        from granphon.cli.common import check_outputs, crystal_from_args
+        from granphon.plotting import plot_bands, save_figure
 
         check_outputs(args, ("csv", "json"))
         crystal = crystal_from_args(args)

@@ -1,11 +1,24 @@
-"""Options shared by the subcommands: the packing and its contact law."""
+"""Options shared by the subcommands: the packing and its contact law, the output
+files (checked by :func:`granphon.io.check_output_path` before any work)."""
 
 from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+from .. import paper
+from ..io.output import check_output_path
+from ..io.output import check_output_path as check_output
+from ..units import FREQUENCY_UNITS
+
+if TYPE_CHECKING:
+    from ..crystal import GranularCrystal
 
 __all__ = [
+    "FIGURE_SUFFIXES",
+    "add_unit_argument",
     "add_crystal_arguments",
     "add_output_arguments",
     "check_outputs",
@@ -25,8 +38,10 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
         "(positions in m; per-bead arrays 'diameter'/'density' if present)",
     )
     g = parser.add_argument_group("beads")
-    g.add_argument("--diameter", type=float, default=2e-3, help="bead diameter a (m)")
-    g.add_argument("--density", type=float, default=2000.0, help="bead density rho_b (kg/m^3)")
+    g.add_argument("--diameter", type=float, default=paper.DIAMETER, help="bead diameter a (m)")
+    g.add_argument(
+        "--density", type=float, default=paper.DENSITY, help="bead density rho_b (kg/m^3)"
+    )
     g.add_argument(
         "--orientation",
         default="layers",
@@ -41,13 +56,15 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
         "k_n a^2 and k_s a^2 (paper: --g-b-rel 0.1 --g-t-rel 0.1 is G_B = K_N a^2/10, "
         "G_T = K_S a^2/10).",
     )
-    c.add_argument("--young", type=float, default=69e9, help="Young's modulus E (Pa)")
-    c.add_argument("--poisson", type=float, default=0.3, help="Poisson's ratio nu, in (-1, 0.5)")
+    c.add_argument("--young", type=float, default=paper.YOUNG, help="Young's modulus E (Pa)")
+    c.add_argument(
+        "--poisson", type=float, default=paper.POISSON, help="Poisson's ratio nu, in (-1, 0.5)"
+    )
     c.add_argument(
         "--normal-force",
         dest="static_force",
         type=float,
-        default=2e-3,
+        default=paper.STATIC_FORCE,
         help="static normal contact force F_N^0 (N)",
     )
     c.add_argument(
@@ -75,7 +92,7 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
     )
 
 
-def crystal_from_args(args):
+def crystal_from_args(args: argparse.Namespace) -> GranularCrystal:
     """Build the :class:`~granphon.GranularCrystal` the options describe."""
     from granphon import GranularCrystal, HertzMindlin, LinearContact
     from granphon.build import lattice, make_packing
@@ -117,7 +134,15 @@ def crystal_from_args(args):
     return GranularCrystal(atoms, LinearContact(base.k_n, base.k_s, g_b, g_t))
 
 
+#: File formats of a figure (matplotlib picks the format from the suffix).
 FIGURE_SUFFIXES = ("png", "pdf", "svg")
+
+
+def add_unit_argument(group, default: str, help: str = "frequency axis") -> None:
+    """``--unit``: a unit of :data:`granphon.units.FREQUENCY_UNITS` or ``normalized``."""
+    group.add_argument(
+        "--unit", default=default, choices=[*FREQUENCY_UNITS, "normalized"], help=help
+    )
 
 
 def add_output_arguments(group, out_default: str, data_help: str) -> None:
@@ -129,34 +154,16 @@ def add_output_arguments(group, out_default: str, data_help: str) -> None:
     )
 
 
-def check_outputs(args, data_suffixes) -> None:
+def check_outputs(args: argparse.Namespace, data_suffixes: Iterable[str]) -> None:
     """Check ``args.out`` and ``args.data`` (see :func:`add_output_arguments`) before work."""
-    check_output(args.out, args.overwrite, FIGURE_SUFFIXES)
+    check_output_path(args.out, args.overwrite, FIGURE_SUFFIXES)
     if args.data:
-        check_output(args.data, args.overwrite, data_suffixes)
-
-
-def check_output(path: str, force: bool = False, suffixes=None) -> str:
-    """Validate an output path: its directory exists, it is not overwritten silently."""
-    from granphon.errors import GranphonError
-
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise GranphonError(f"output directory {folder!r} does not exist: create it first")
-    if os.path.exists(path) and not force:
-        raise GranphonError(f"{path!r} exists: pass --force to overwrite it")
-    if suffixes is not None:
-        ext = os.path.splitext(path)[1].lower().lstrip(".")
-        if ext not in suffixes:
-            raise GranphonError(
-                f"cannot write {path!r}: the file extension must be one of {', '.join(suffixes)}"
-            )
-    return path
+        check_output_path(args.data, args.overwrite, data_suffixes)
 
 
 def save_figure(fig, path: str) -> None:
-    """Save a figure (PNG at 200 dpi, or PDF/SVG) and close it."""
-    import matplotlib.pyplot as plt
+    """Save a figure and close it: :func:`granphon.plotting.save_figure` (imported
+    here on use, so that ``granphon --help`` does not load the plotting modules)."""
+    from ..plotting.output import save_figure as save
 
-    fig.savefig(path, dpi=200, bbox_inches="tight")
-    plt.close(fig)
+    save(fig, path)

@@ -17,7 +17,11 @@ class Command:
 
     @staticmethod
     def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments, add_output_arguments
+        from granphon.cli.common import (
+            add_crystal_arguments,
+            add_output_arguments,
+            add_unit_argument,
+        )
 
         add_crystal_arguments(parser)
         p = parser.add_argument_group("mesh and output")
@@ -41,11 +45,10 @@ class Command:
             help="broadening of the sampled modes",
         )
         p.add_argument("--points", type=int, default=1000, help="frequency grid points")
-        p.add_argument(
-            "--unit",
-            default="kHz",
-            choices=["kHz", "Hz", "rad/s", "normalized"],
-            help="frequency axis ('normalized': by the longitudinal cut-off along "
+        add_unit_argument(
+            p,
+            "kHz",
+            "frequency axis ('normalized': by the longitudinal cut-off along "
             "the lattice's default path)",
         )
         p.add_argument(
@@ -70,31 +73,24 @@ class Command:
 
     @staticmethod
     def run(args) -> int:
-        import matplotlib
-
-        matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         import numpy as np
 
-        from granphon.cli.common import (
-            FIGURE_SUFFIXES,
-            check_output,
-            check_outputs,
-            crystal_from_args,
-            save_figure,
-        )
+        from granphon.cli.common import FIGURE_SUFFIXES, check_outputs, crystal_from_args
         from granphon.dos import density_of_states
         from granphon.errors import GranphonError
-        from granphon.plotting.dos import plot_dos, plot_slowness
+        from granphon.io.output import check_output_path
+        from granphon.plotting import plot_dos, plot_slowness, save_figure
+        from granphon.units import frequency_factor
 
         check_outputs(args, ("csv",))
         if args.slowness:
-            check_output(args.slowness, args.overwrite, FIGURE_SUFFIXES)
+            check_output_path(args.slowness, args.overwrite, FIGURE_SUFFIXES)
         if len(args.mesh) not in (1, 3):
             raise GranphonError(f"--mesh takes one or three integers, got {args.mesh}")
         mesh = args.mesh * 3 if len(args.mesh) == 1 else args.mesh
         crystal = crystal_from_args(args)
-        sigma = None if args.sigma is None else 2 * np.pi * args.sigma
+        sigma = None if args.sigma is None else args.sigma / frequency_factor("Hz")
         dos = density_of_states(
             crystal,
             mesh=mesh,

@@ -19,7 +19,11 @@ class Command:
 
     @staticmethod
     def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments, add_output_arguments
+        from granphon.cli.common import (
+            add_crystal_arguments,
+            add_output_arguments,
+            add_unit_argument,
+        )
 
         add_crystal_arguments(parser)
         s = parser.add_argument_group("simulation")
@@ -75,12 +79,7 @@ class Command:
             help="signal to transform: 'kinetic' (default, every branch weighted "
             "by its kinetic energy) or e.g. v_l, v_t1, w_l, r_l, v_x, w_z",
         )
-        o.add_argument(
-            "--unit",
-            default="kHz",
-            choices=["kHz", "Hz", "rad/s", "normalized"],
-            help="frequency axis",
-        )
+        add_unit_argument(o, "kHz")
         o.add_argument(
             "--k-unit",
             default="rad/m",
@@ -97,15 +96,12 @@ class Command:
 
     @staticmethod
     def run(args) -> int:
-        import matplotlib
-
-        matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         import numpy as np
 
         from granphon import HertzMindlin
-        from granphon.cli.common import check_outputs, crystal_from_args, save_figure
-        from granphon.plotting.maps import plot_simulation
+        from granphon.cli.common import check_outputs, crystal_from_args
+        from granphon.plotting import plot_simulation, save_figure
         from granphon.simulate import wave_propagation
 
         check_outputs(args, ("npz",))

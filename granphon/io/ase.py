@@ -19,7 +19,7 @@ import numpy as np
 
 from ..build import length_scale, validate_packing
 from ..errors import GranphonError
-from . import check_output_path
+from .output import check_output_path
 
 __all__ = ["write_extxyz", "read_extxyz", "LENGTH_UNIT_KEY"]
 

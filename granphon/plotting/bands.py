@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import GranphonError
+from ..units import FREQUENCY_UNITS, convert_frequency
 
 __all__ = ["frequency_axis", "plot_bands", "tick_text", "LABEL_COLORS", "UNITS"]
 
-UNITS = ("kHz", "Hz", "rad/s", "normalized")
+#: Units of a plotted frequency axis: the table of :mod:`granphon.units`, and
+#: ``"normalized"`` (``omega / omega_L^c``).
+UNITS = (*FREQUENCY_UNITS, "normalized")
 
 #: Colours of the paper's mode labels (colour-blind safe).
 LABEL_COLORS = {
@@ -21,36 +25,36 @@ LABEL_COLORS = {
 }
 
 
-def frequency_axis(omega, unit: str = "kHz", omega_ref: float | None = None):
+def frequency_axis(
+    omega: ArrayLike, unit: str = "kHz", omega_ref: float | None = None
+) -> tuple[np.ndarray, str]:
     """Convert angular frequencies (rad/s) to a plotted quantity.
 
     Parameters
     ----------
-    omega : array
+    omega : array_like, any shape
         Angular frequencies, rad/s.
-    unit : {"kHz", "Hz", "rad/s", "normalized"}
-        ``"normalized"`` divides by ``omega_ref`` (the longitudinal cut-off
-        ``omega_L^c``, paper eq. ``eqcutoffL``); cyclic units divide by ``2 pi``.
+    unit : {"kHz", "Hz", "rad/s", "THz", "normalized"}
+        A unit of :data:`granphon.units.FREQUENCY_UNITS` (cyclic units divide by
+        ``2 pi``), or ``"normalized"``: divided by ``omega_ref`` (the longitudinal
+        cut-off ``omega_L^c``, paper eq. ``eqcutoffL``).
     omega_ref : float, optional
         Reference angular frequency (rad/s), required for ``"normalized"``.
 
     Returns
     -------
-    values : ndarray
+    values : ndarray, same shape as ``omega``
     ylabel : str
     """
-    omega = np.asarray(omega, float)
-    if unit == "kHz":
-        return omega / (2e3 * np.pi), "frequency $f$ (kHz)"
-    if unit == "Hz":
-        return omega / (2 * np.pi), "frequency $f$ (Hz)"
-    if unit == "rad/s":
-        return omega, r"angular frequency $\omega$ (rad/s)"
     if unit == "normalized":
         if omega_ref is None or not np.isfinite(omega_ref) or omega_ref <= 0:
             raise GranphonError("normalized frequencies need a positive omega_ref (rad/s)")
-        return omega / omega_ref, r"$\omega / \omega_L^c$"
-    raise GranphonError(f"unknown frequency unit {unit!r}: use one of {', '.join(UNITS)}")
+        return np.asarray(omega, float) / omega_ref, r"$\omega / \omega_L^c$"
+    if unit not in FREQUENCY_UNITS:
+        raise GranphonError(f"unknown frequency unit {unit!r}: use one of {', '.join(UNITS)}")
+    if unit == "rad/s":
+        return convert_frequency(omega, unit), r"angular frequency $\omega$ (rad/s)"
+    return convert_frequency(omega, unit), f"frequency $f$ ({unit})"
 
 
 def tick_text(label: str) -> str:

@@ -7,41 +7,48 @@ that its area stays the number of modes per cell (``6 n``) in the plotted unit.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..errors import GranphonError
 from .bands import LABEL_COLORS, frequency_axis
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from ..dos import DensityOfStates
+
 __all__ = ["plot_dos", "plot_slowness", "SLOWNESS_KINDS"]
 
 SLOWNESS_KINDS = ("slowness", "wave", "speed")
 
-_DOS_LABEL = {
-    "kHz": "DOS (modes per cell per kHz)",
-    "Hz": "DOS (modes per cell per Hz)",
-    "rad/s": "DOS (modes per cell per rad/s)",
-    "normalized": r"DOS (modes per cell per unit $\omega/\omega_L^c$)",
-}
+
+def _dos_label(unit: str) -> str:
+    if unit == "normalized":
+        return r"DOS (modes per cell per unit $\omega/\omega_L^c$)"
+    return f"DOS (modes per cell per {unit})"
 
 
 def plot_dos(
-    dos,
-    ax=None,
+    dos: DensityOfStates,
+    ax: Axes | None = None,
     unit: str = "kHz",
     omega_ref: float | None = None,
     split: bool = True,
     vertical: bool = False,
-):
+) -> Axes:
     """Plot a :class:`granphon.dos.DensityOfStates`.
 
     Parameters
     ----------
     dos : DensityOfStates
     ax : matplotlib Axes, optional
-    unit : {"kHz", "Hz", "rad/s", "normalized"}
-        Frequency axis; ``"normalized"`` divides by ``omega_ref`` (default: the
-        longitudinal cut-off ``omega_L^c = sqrt(8 (k_n + k_s) / m)`` must be given,
-        e.g. ``bs.omega_ref`` of the band structure).
+    unit : {"kHz", "Hz", "rad/s", "THz", "normalized"}
+        Frequency axis (see :func:`~granphon.plotting.frequency_axis`);
+        ``"normalized"`` divides by ``omega_ref`` (rad/s; the longitudinal cut-off
+        ``omega_L^c = sqrt(8 (k_n + k_s) / m)`` must be given, e.g. ``bs.omega_ref``
+        of the band structure).
     split : bool
         Also draw the translational and rotational parts.
     vertical : bool
@@ -72,7 +79,7 @@ def plot_dos(
             ax.plot(y, x, style, color=color, lw=lw, label=name)
         else:
             ax.plot(x, y, style, color=color, lw=lw, label=name)
-    dos_label = _DOS_LABEL[unit]
+    dos_label = _dos_label(unit)
     if vertical:
         ax.set_ylabel(label)
         ax.set_xlabel(dos_label)

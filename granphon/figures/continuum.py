@@ -1,16 +1,24 @@
-"""The continuum figures of docs/ (paper's Cosserat and enhanced comparisons, and
-beyond): ``python -m granphon.continuum.figures [outdir]`` or :func:`make_figures`."""
+"""The continuum figures of docs/: the paper's Cosserat and enhanced micropolar
+comparisons (figCossdispersion, figcosseratdispersionCOH, Sec. VII), and beyond.
+
+Written by :func:`make_figures` (and ``granphon figures``).
+"""
 
 from __future__ import annotations
 
 import os
-import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-__all__ = ["make_figures"]
+from ..io.output import check_output_paths
+from ..paper import paper_crystal
 
-A, RHO_B = 2e-3, 2000.0
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+__all__ = ["make_figures", "CONTINUUM_FIGURES"]
+
 #: The paper's contact cases: frictional, and G_B = K_N a^2 r, G_T = K_S a^2 r.
 CASES = (
     ("frictional", 0.0),
@@ -19,27 +27,16 @@ CASES = (
 )
 
 
-def _crystal(rel: float, lattice: str = "fcc"):
-    import granphon as gp
-
-    law = gp.paper_glass().linearize(A)
-    return gp.GranularCrystal(
-        gp.lattice(lattice, A, RHO_B),
-        gp.LinearContact(law.k_n, law.k_s, rel * law.k_n * A**2, rel * law.k_s * A**2),
-    )
-
-
-def _comparison(name: str, path: str, npoints: int = 200):
+def _comparison(name: str, npoints: int = 200) -> Figure:
     import matplotlib.pyplot as plt
 
-    from granphon.continuum import model
-    from granphon.plotting import plot_bands
-    from granphon.plotting.continuum import overlay_long_wave, overlay_models
+    from ..continuum import model
+    from ..plotting import overlay_long_wave, overlay_models, plot_bands
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), sharey=False)
     ref = None
     for ax, (title, rel) in zip(axes, CASES, strict=True):
-        cr = _crystal(rel)
+        cr = paper_crystal(rel=rel)
         bs = cr.band_structure("GX", npoints)
         ref = bs.omega_ref if ref is None else ref  # omega_L^c, the same in every case
         plot_bands(bs, ax, unit="normalized", omega_ref=ref, color_by=None, linewidth=1.4)
@@ -54,7 +51,7 @@ def _comparison(name: str, path: str, npoints: int = 200):
         ax.set_xlabel(r"wave vector $k_x$ along $\Gamma$-X")
     axes[0].legend(loc="lower right", fontsize="small")
     fig.suptitle(
-        f"FCC along x: discrete (black) vs {model(name, _crystal(0)).title} model; "
+        f"FCC along x: discrete (black) vs {model(name, paper_crystal()).title} model; "
         r"frequencies normalised by $\omega_L^c = \sqrt{8(K_N+K_S)/m}$",
         y=1.0,
     )
@@ -62,14 +59,13 @@ def _comparison(name: str, path: str, npoints: int = 200):
     return fig
 
 
-def _path_figure():
+def _path_figure() -> Figure:
     import matplotlib.pyplot as plt
 
-    from granphon.continuum import MODELS, model
-    from granphon.plotting import plot_bands
-    from granphon.plotting.continuum import overlay_models
+    from ..continuum import MODELS, model
+    from ..plotting import overlay_models, plot_bands
 
-    cr = _crystal(0.1)
+    cr = paper_crystal(rel=0.1)
     bs = cr.band_structure("GXWKGLUWLK", 300)
     fig, ax = plt.subplots(figsize=(10, 5))
     plot_bands(bs, ax, unit="normalized", color_by=None, linewidth=1.3)
@@ -88,10 +84,10 @@ def _path_figure():
     return fig
 
 
-def _directions_figure():
+def _directions_figure() -> Figure:
     import matplotlib.pyplot as plt
 
-    from granphon.continuum import long_wavelength
+    from ..continuum import long_wavelength
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     setups = (
@@ -105,7 +101,7 @@ def _directions_figure():
     )
     theta = np.linspace(0, np.pi / 2, 31)
     for ax, (lat, title, d) in zip(axes, setups, strict=True):
-        cr = _crystal(0.0, lat)
+        cr = paper_crystal(lattice=lat)
         rows = {m: [] for m in ("discrete", "enhanced", "cosserat")}
         for t in theta:
             lw = long_wavelength(cr, d(t), models=("enhanced", "cosserat"))
@@ -149,8 +145,20 @@ def _directions_figure():
     return fig
 
 
-def make_figures(outdir: str = "docs/figures", progress: bool = True) -> list[str]:
-    """Write docs/figures/continuum_*.png (200 dpi) into ``outdir``; returns the paths.
+#: Files written by :func:`make_figures`, and the function drawing each.
+_JOBS = (
+    ("continuum_cosserat_fcc_x.png", lambda: _comparison("cosserat")),
+    ("continuum_enhanced_fcc_x.png", lambda: _comparison("enhanced")),
+    ("continuum_models_fcc_path.png", _path_figure),
+    ("continuum_curvature_directions.png", _directions_figure),
+)
+CONTINUUM_FIGURES = tuple(name for name, _ in _JOBS)
+
+
+def make_figures(
+    outdir: str | os.PathLike = "docs/figures", force: bool = False, progress: bool = True
+) -> list[str]:
+    """Write the continuum figures (PNG, 200 dpi) into ``outdir``; returns the paths.
 
     * ``continuum_cosserat_fcc_x.png`` -- the paper's Cosserat comparison figures
       (figCossdispersion, figcosseratdispersionCOH): three contact cases;
@@ -158,30 +166,24 @@ def make_figures(outdir: str = "docs/figures", progress: bool = True) -> list[st
     * ``continuum_models_fcc_path.png`` -- all micropolar models on the full FCC path;
     * ``continuum_curvature_directions.png`` -- optical k^2 curvature vs direction
       (FCC, BCC, HCP), discrete vs enhanced vs Cosserat.
-    """
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Parameters
+    ----------
+    outdir : str or path
+        Existing directory.
+    force : bool
+        Overwrite existing files (checked before any work).
+    progress : bool
+        Show a progress bar.
+    """
     from tqdm.auto import tqdm
 
-    os.makedirs(outdir, exist_ok=True)
-    jobs = (
-        ("continuum_cosserat_fcc_x.png", lambda: _comparison("cosserat", "GX")),
-        ("continuum_enhanced_fcc_x.png", lambda: _comparison("enhanced", "GX")),
-        ("continuum_models_fcc_path.png", _path_figure),
-        ("continuum_curvature_directions.png", _directions_figure),
-    )
+    from ..plotting import save_figure
+
+    paths = check_output_paths([os.path.join(outdir, n) for n in CONTINUUM_FIGURES], force)
     out = []
-    for fname, job in tqdm(jobs, desc="continuum figures", disable=not progress):
-        fig = job()
-        path = os.path.join(outdir, fname)
-        fig.savefig(path, dpi=200, bbox_inches="tight")
-        plt.close(fig)
-        out.append(path)
+    for path, (_, job) in tqdm(
+        list(zip(paths, _JOBS, strict=True)), desc="continuum figures", disable=not progress
+    ):
+        out.append(save_figure(job(), path))
     return out
-
-
-if __name__ == "__main__":
-    for p in make_figures(sys.argv[1] if len(sys.argv) > 1 else "docs/figures"):
-        print(p)

@@ -1,5 +1,0 @@
-import sys
-
-from granphon.cli import main
-
-sys.exit(main())

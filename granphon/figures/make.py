@@ -1,0 +1,51 @@
+"""Every figure of the paper and ``summary.md`` in one call (``granphon figures``)."""
+
+from __future__ import annotations
+
+import os
+
+from ..io.output import check_output_paths
+from .continuum import CONTINUUM_FIGURES, make_figures
+from .paper import DISCRETE_FIGURES, SIMULATION_FIGURES, discrete_figures, simulation_figures
+from .summary import SUMMARY, summary_table
+
+__all__ = ["make_all"]
+
+
+def make_all(
+    outdir: str | os.PathLike, force: bool = False, simulation: bool = True, progress: bool = True
+) -> list[str]:
+    """Write every figure and ``summary.md`` into ``outdir`` (which must exist).
+
+    Parameters
+    ----------
+    outdir : str or path
+        Existing directory.
+    force : bool
+        Overwrite existing files; without it, any existing output file is an error,
+        raised before any work (:func:`granphon.io.check_output_paths`).
+    simulation : bool
+        Also run the time-domain simulations of Figs. 4-5 (the slow part).
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    list of str
+        The written paths.
+    """
+    from tqdm.auto import tqdm
+
+    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + (SIMULATION_FIGURES if simulation else ())
+    summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
+    steps = [
+        lambda: discrete_figures(outdir, force=force),
+        lambda: make_figures(outdir, force=force, progress=False),
+    ]
+    if simulation:
+        steps.append(lambda: simulation_figures(outdir, force=force))
+    paths = []
+    for step in tqdm(steps, desc="paper figures", disable=not progress):
+        paths += step()
+    summary.write_text(summary_table())
+    return paths + [str(summary)]
