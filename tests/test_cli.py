@@ -101,3 +101,18 @@ def test_help_runs(sub):
         timeout=60,
     )
     assert res.returncode == 0 and "usage" in res.stdout
+
+
+def test_a_broken_subcommand_module_is_an_error_not_a_missing_command(monkeypatch):
+    from granphon.cli import app
+
+    monkeypatch.setattr(app, "SUBCOMMANDS", [*app.SUBCOMMANDS, "no_such_command"])
+    with pytest.raises(ModuleNotFoundError, match="no_such_command"):
+        app.build_parser()
+
+
+def test_cli_package_reexports_the_entry_point():
+    import granphon.cli
+    from granphon.cli import app
+
+    assert granphon.cli.main is app.main and granphon.cli.build_parser is app.build_parser

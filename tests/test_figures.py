@@ -39,3 +39,32 @@ def test_simulation_figures_small(tmp_path):
     paths = simulation_figures(str(tmp_path), n_layers=20, n_samples=256)
     assert len(paths) == 4
     assert all((tmp_path / p.split("/")[-1]).stat().st_size > 1000 for p in paths)
+
+
+def test_continuum_figures_check_their_files_before_any_work(tmp_path):
+    import pytest
+
+    from granphon.errors import GranphonError
+    from granphon.figures import make_figures
+    from granphon.figures.continuum import CONTINUUM_FIGURES
+
+    (tmp_path / CONTINUUM_FIGURES[-1]).write_bytes(b"keep")
+    with pytest.raises(GranphonError, match="force=True"):
+        make_figures(tmp_path, progress=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [CONTINUUM_FIGURES[-1]]
+    with pytest.raises(GranphonError, match="does not exist"):
+        make_figures(tmp_path / "missing", progress=False)
+
+
+def test_figure_code_lives_in_granphon_figures_and_sets_no_backend():
+    from pathlib import Path
+
+    import granphon
+
+    root = Path(granphon.__file__).parent
+    for path in root.rglob("*.py"):
+        text = path.read_text()
+        if path != root / "cli" / "app.py":
+            assert "matplotlib.use(" not in text, path
+        if path.parent.name == "continuum":
+            assert "plotting" not in text.replace("granphon.plotting.continuum", ""), path

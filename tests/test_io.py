@@ -93,3 +93,21 @@ def test_reading_what_is_not_a_packing_names_the_fix(tmp_path):
         read_extxyz(path)
     with pytest.raises(GranphonError, match="packing"):
         write_extxyz(ase.Atoms("Cu", cell=np.eye(3), pbc=True), tmp_path / "x.extxyz")
+
+
+def test_one_output_check_for_every_writer(tmp_path):
+    from granphon.io import check_output_paths
+
+    ok = check_output_path(str(tmp_path / "a.PNG"), suffixes=("png", ".pdf"))
+    assert ok == tmp_path / "a.PNG"
+    with pytest.raises(GranphonError, match=r"end with one of \.png, \.pdf"):
+        check_output_path(tmp_path / "a.txt", suffixes=("png", "pdf"))
+    with pytest.raises(GranphonError, match="string or path"):
+        check_output_path(3)
+    (tmp_path / "b.csv").write_text("keep")
+    (tmp_path / "c.csv").write_text("keep")
+    with pytest.raises(GranphonError, match="b.csv'.*c.csv'.*already exist.*force=True"):
+        check_output_paths([tmp_path / "b.csv", tmp_path / "c.csv", tmp_path / "d.csv"])
+    paths = check_output_paths([tmp_path / "b.csv", tmp_path / "d.csv"], force=True)
+    assert paths == [tmp_path / "b.csv", tmp_path / "d.csv"]
+    assert (tmp_path / "b.csv").read_text() == "keep"

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import argparse
 import json
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..bands import BandStructure
 
 __all__ = ["Command"]
 
@@ -18,7 +23,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         from granphon.cli.common import (
             add_crystal_arguments,
             add_output_arguments,
@@ -61,7 +66,7 @@ class Command:
         )
 
     @staticmethod
-    def run(args) -> int:
+    def run(args: argparse.Namespace) -> int:
         import matplotlib.pyplot as plt
 
         from granphon.bands import DEFAULT_PATHS
@@ -97,8 +102,9 @@ class Command:
         return 0
 
 
-def write_data(bs, path: str) -> None:
-    """Write a band structure as CSV (SI: rad/m, rad/s, plus Hz) or JSON."""
+def write_data(bs: BandStructure, path: str) -> None:
+    """Write a band structure as CSV (SI: rad/m, rad/s, plus Hz) or JSON (see
+    :meth:`~granphon.bands.BandStructure.to_dict`); ``path`` is checked beforehand."""
     import numpy as np
 
     if path.lower().endswith(".json"):

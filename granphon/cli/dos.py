@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 __all__ = ["Command"]
 
 
@@ -16,7 +18,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         from granphon.cli.common import (
             add_crystal_arguments,
             add_output_arguments,
@@ -72,7 +74,7 @@ class Command:
         )
 
     @staticmethod
-    def run(args) -> int:
+    def run(args: argparse.Namespace) -> int:
         import matplotlib.pyplot as plt
         import numpy as np
 

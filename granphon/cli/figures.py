@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 __all__ = ["Command"]
 
 
@@ -17,7 +19,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(
             "--out",
             default="docs/figures",
@@ -33,7 +35,7 @@ class Command:
         )
 
     @staticmethod
-    def run(args) -> int:
+    def run(args: argparse.Namespace) -> int:
         from granphon.figures import make_all
 
         paths = make_all(args.out, force=args.force, simulation=not args.no_simulation)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 __all__ = ["Command"]
 
 
@@ -17,7 +19,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         from granphon.cli.common import add_crystal_arguments
 
         add_crystal_arguments(parser)
@@ -41,7 +43,7 @@ class Command:
         g.add_argument("--markdown", action="store_true", help="print a Markdown table")
 
     @staticmethod
-    def run(args) -> int:
+    def run(args: argparse.Namespace) -> int:
         from granphon.cli.common import crystal_from_args
         from granphon.continuum import long_wavelength
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 __all__ = ["Command"]
 
 
@@ -18,7 +20,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         from granphon.cli.common import (
             add_crystal_arguments,
             add_output_arguments,
@@ -95,7 +97,7 @@ class Command:
         o.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
     @staticmethod
-    def run(args) -> int:
+    def run(args: argparse.Namespace) -> int:
         import matplotlib.pyplot as plt
         import numpy as np
 

@@ -11,6 +11,7 @@ import warnings
 import numpy as np
 
 from ..errors import GranphonError
+from .bands import frequency_axis
 
 __all__ = ["overlay_models", "overlay_long_wave", "MODEL_STYLES", "long_wave_curves"]
 
@@ -21,12 +22,6 @@ MODEL_STYLES = {
     "enhanced": {"color": "#D55E00", "ls": "-.", "lw": 1.5},
     "second-gradient": {"color": "#009E73", "ls": ":", "lw": 1.8},
 }
-
-
-def _frequency_axis():
-    from .bands import frequency_axis
-
-    return frequency_axis
 
 
 def overlay_models(
@@ -65,7 +60,6 @@ def overlay_models(
     """
     from .. import continuum
 
-    frequency_axis = _frequency_axis()
     ref = getattr(bs, "omega_ref", None) if omega_ref is None else omega_ref
     handles = []
     x = np.asarray(bs.distance)
@@ -132,7 +126,6 @@ def overlay_long_wave(
     """
     from ..continuum import MODELS, long_wavelength
 
-    frequency_axis = _frequency_axis()
     ref = getattr(bs, "omega_ref", None) if omega_ref is None else omega_ref
     a = float(np.mean(crystal.diameter))
     kn = np.linalg.norm(bs.kpts, axis=1)
