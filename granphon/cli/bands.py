@@ -6,6 +6,14 @@ import argparse
 import json
 from typing import TYPE_CHECKING
 
+from .common import (
+    add_crystal_arguments,
+    add_output_arguments,
+    add_unit_argument,
+    check_outputs,
+    crystal_from_args,
+)
+
 if TYPE_CHECKING:
     from ..bands import BandStructure
 
@@ -24,12 +32,6 @@ class Command:
 
     @staticmethod
     def add_arguments(parser: argparse.ArgumentParser) -> None:
-        from granphon.cli.common import (
-            add_crystal_arguments,
-            add_output_arguments,
-            add_unit_argument,
-        )
-
         add_crystal_arguments(parser)
         p = parser.add_argument_group("path and output")
         p.add_argument(
@@ -70,7 +72,6 @@ class Command:
         import matplotlib.pyplot as plt
 
         from granphon.bands import DEFAULT_PATHS
-        from granphon.cli.common import check_outputs, crystal_from_args
         from granphon.plotting import plot_bands, save_figure
 
         check_outputs(args, ("csv", "json"))

@@ -4,6 +4,15 @@ from __future__ import annotations
 
 import argparse
 
+from .common import (
+    FIGURE_SUFFIXES,
+    add_crystal_arguments,
+    add_output_arguments,
+    add_unit_argument,
+    check_outputs,
+    crystal_from_args,
+)
+
 __all__ = ["Command"]
 
 
@@ -19,12 +28,6 @@ class Command:
 
     @staticmethod
     def add_arguments(parser: argparse.ArgumentParser) -> None:
-        from granphon.cli.common import (
-            add_crystal_arguments,
-            add_output_arguments,
-            add_unit_argument,
-        )
-
         add_crystal_arguments(parser)
         p = parser.add_argument_group("mesh and output")
         p.add_argument(
@@ -78,7 +81,6 @@ class Command:
         import matplotlib.pyplot as plt
         import numpy as np
 
-        from granphon.cli.common import FIGURE_SUFFIXES, check_outputs, crystal_from_args
         from granphon.dos import density_of_states
         from granphon.errors import GranphonError
         from granphon.io.output import check_output_path

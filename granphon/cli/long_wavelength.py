@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from .common import add_crystal_arguments, crystal_from_args
+
 __all__ = ["Command"]
 
 
@@ -20,8 +22,6 @@ class Command:
 
     @staticmethod
     def add_arguments(parser: argparse.ArgumentParser) -> None:
-        from granphon.cli.common import add_crystal_arguments
-
         add_crystal_arguments(parser)
         g = parser.add_argument_group("comparison")
         g.add_argument(
@@ -44,7 +44,6 @@ class Command:
 
     @staticmethod
     def run(args: argparse.Namespace) -> int:
-        from granphon.cli.common import crystal_from_args
         from granphon.continuum import long_wavelength
 
         crystal = crystal_from_args(args)

@@ -4,6 +4,14 @@ from __future__ import annotations
 
 import argparse
 
+from .common import (
+    add_crystal_arguments,
+    add_output_arguments,
+    add_unit_argument,
+    check_outputs,
+    crystal_from_args,
+)
+
 __all__ = ["Command"]
 
 
@@ -21,12 +29,6 @@ class Command:
 
     @staticmethod
     def add_arguments(parser: argparse.ArgumentParser) -> None:
-        from granphon.cli.common import (
-            add_crystal_arguments,
-            add_output_arguments,
-            add_unit_argument,
-        )
-
         add_crystal_arguments(parser)
         s = parser.add_argument_group("simulation")
         s.add_argument(
@@ -102,7 +104,6 @@ class Command:
         import numpy as np
 
         from granphon import HertzMindlin
-        from granphon.cli.common import check_outputs, crystal_from_args
         from granphon.plotting import plot_simulation, save_figure
         from granphon.simulate import wave_propagation
 

@@ -156,7 +156,7 @@ CONTINUUM_FIGURES = tuple(name for name, _ in _JOBS)
 
 
 def make_figures(
-    outdir: str | os.PathLike = "docs/figures", force: bool = False, progress: bool = True
+    outdir: str | os.PathLike = "docs/figures", progress: bool = True, force: bool = False
 ) -> list[str]:
     """Write the continuum figures (PNG, 200 dpi) into ``outdir``; returns the paths.
 
@@ -171,10 +171,10 @@ def make_figures(
     ----------
     outdir : str or path
         Existing directory.
-    force : bool
-        Overwrite existing files (checked before any work).
     progress : bool
         Show a progress bar.
+    force : bool
+        Overwrite existing files (checked before any work).
     """
     from tqdm.auto import tqdm
 
