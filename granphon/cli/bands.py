@@ -2,7 +2,20 @@
 
 from __future__ import annotations
 
+import argparse
 import json
+from typing import TYPE_CHECKING
+
+from .common import (
+    add_crystal_arguments,
+    add_output_arguments,
+    add_unit_argument,
+    check_outputs,
+    crystal_from_args,
+)
+
+if TYPE_CHECKING:
+    from ..bands import BandStructure
 
 __all__ = ["Command"]
 
@@ -18,9 +31,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments, add_output_arguments
-
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
         p = parser.add_argument_group("path and output")
         p.add_argument(
@@ -31,12 +42,11 @@ class Command:
             "Gamma-H for bcc, Gamma-A for hcp",
         )
         p.add_argument("--points", type=int, default=300, help="number of k-points")
-        p.add_argument(
-            "--unit",
-            default="normalized",
-            choices=["normalized", "kHz", "Hz", "rad/s"],
-            help="frequency axis: normalised by the longitudinal cut-off omega_L^c "
-            "(as in the paper's figures), or cyclic frequency in kHz/Hz, or rad/s",
+        add_unit_argument(
+            p,
+            "normalized",
+            "frequency axis: normalised by the longitudinal cut-off omega_L^c "
+            "(as in the paper's figures), or cyclic frequency in kHz/Hz/THz, or rad/s",
         )
         p.add_argument(
             "--models",
@@ -58,15 +68,11 @@ class Command:
         )
 
     @staticmethod
-    def run(args) -> int:
-        import matplotlib
-
-        matplotlib.use("Agg")
+    def run(args: argparse.Namespace) -> int:
         import matplotlib.pyplot as plt
 
         from granphon.bands import DEFAULT_PATHS
-        from granphon.cli.common import check_outputs, crystal_from_args, save_figure
-        from granphon.plotting import plot_bands
+        from granphon.plotting import plot_bands, save_figure
 
         check_outputs(args, ("csv", "json"))
         crystal = crystal_from_args(args)
@@ -97,8 +103,9 @@ class Command:
         return 0
 
 
-def write_data(bs, path: str) -> None:
-    """Write a band structure as CSV (SI: rad/m, rad/s, plus Hz) or JSON."""
+def write_data(bs: BandStructure, path: str) -> None:
+    """Write a band structure as CSV (SI: rad/m, rad/s, plus Hz) or JSON (see
+    :meth:`~granphon.bands.BandStructure.to_dict`); ``path`` is checked beforehand."""
     import numpy as np
 
     if path.lower().endswith(".json"):

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import argparse
+
+from .common import add_crystal_arguments, crystal_from_args
+
 __all__ = ["Command"]
 
 
@@ -17,9 +21,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments
-
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
         g = parser.add_argument_group("comparison")
         g.add_argument(
@@ -41,8 +43,7 @@ class Command:
         g.add_argument("--markdown", action="store_true", help="print a Markdown table")
 
     @staticmethod
-    def run(args) -> int:
-        from granphon.cli.common import crystal_from_args
+    def run(args: argparse.Namespace) -> int:
         from granphon.continuum import long_wavelength
 
         crystal = crystal_from_args(args)

@@ -2,6 +2,16 @@
 
 from __future__ import annotations
 
+import argparse
+
+from .common import (
+    add_crystal_arguments,
+    add_output_arguments,
+    add_unit_argument,
+    check_outputs,
+    crystal_from_args,
+)
+
 __all__ = ["Command"]
 
 
@@ -18,9 +28,7 @@ class Command:
     )
 
     @staticmethod
-    def add_arguments(parser) -> None:
-        from granphon.cli.common import add_crystal_arguments, add_output_arguments
-
+    def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
         s = parser.add_argument_group("simulation")
         s.add_argument(
@@ -75,12 +83,7 @@ class Command:
             help="signal to transform: 'kinetic' (default, every branch weighted "
             "by its kinetic energy) or e.g. v_l, v_t1, w_l, r_l, v_x, w_z",
         )
-        o.add_argument(
-            "--unit",
-            default="kHz",
-            choices=["kHz", "Hz", "rad/s", "normalized"],
-            help="frequency axis",
-        )
+        add_unit_argument(o, "kHz")
         o.add_argument(
             "--k-unit",
             default="rad/m",
@@ -96,16 +99,12 @@ class Command:
         o.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
     @staticmethod
-    def run(args) -> int:
-        import matplotlib
-
-        matplotlib.use("Agg")
+    def run(args: argparse.Namespace) -> int:
         import matplotlib.pyplot as plt
         import numpy as np
 
         from granphon import HertzMindlin
-        from granphon.cli.common import check_outputs, crystal_from_args, save_figure
-        from granphon.plotting.maps import plot_simulation
+        from granphon.plotting import plot_simulation, save_figure
         from granphon.simulate import wave_propagation
 
         check_outputs(args, ("npz",))
