@@ -9,10 +9,11 @@ Reference: A. Merkel and S. Luding, "Enhanced micropolar model for wave
 propagation in ordered granular materials".
 """
 
-from .build import bcc, fcc, hcp, lattice, make_packing, sc, symmetry
+from .build import bcc, fcc, hcp, lattice, make_packing, sc
 from .contacts import HertzMindlin, LinearContact
 from .crystal import GranularCrystal
 from .errors import GranphonError
+from .spacegroup import symmetry
 
 __version__ = "0.1.0"
 

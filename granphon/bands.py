@@ -18,8 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .build import length_scale
 from .errors import GranphonError, check_int
+from .packing import length_scale
+from .spacegroup import seekpath_points
 
 __all__ = ["BandStructure", "band_path", "band_structure", "connect_bands", "DEFAULT_PATHS"]
 
@@ -42,7 +43,7 @@ def band_path(crystal, path="auto", npoints: int = 200):
     crystal : GranularCrystal
     path : str, BandPath or sequence of (label, fractional point) / None
         See the module docstring; ``"seekpath"`` takes seekpath's suggested path in
-        the user's orientation (:func:`seekpath_points`).
+        the user's orientation (:func:`granphon.spacegroup.seekpath_points`).
     npoints : int
         Total number of k-points along the path (>= 2).
 
@@ -118,37 +119,6 @@ def band_path(crystal, path="auto", npoints: int = 200):
         spec = ",".join("".join(s) if all(len(x) == 1 for x in s) else "".join(s) for s in names)
         bp = cell.bandpath(spec, npoints=npoints, special_points=special)
     return BandPath(crystal.atoms.cell, bp.kpts, bp.special_points, bp.path)
-
-
-def seekpath_points(crystal) -> list:
-    """seekpath's suggested path (HPKOT convention) as explicit points in the crystal's
-    own reciprocal basis, from ``seekpath.get_path_orig_cell`` (which, unlike
-    ``seekpath.get_path``, keeps the user's orientation); ``None`` marks a jump."""
-    import seekpath
-    import spglib
-
-    from .build import _species
-
-    spglib.error.OLD_ERROR_HANDLING = False  # seekpath calls spglib
-    structure = (
-        crystal.cell / length_scale(crystal.atoms),
-        crystal.atoms.get_scaled_positions(),
-        _species(crystal.atoms),
-    )
-    try:
-        res = seekpath.get_path_orig_cell(structure, with_time_reversal=True)
-    except Exception as exc:  # noqa: BLE001 - seekpath raises several types
-        raise GranphonError(f"seekpath could not find a path for this cell: {exc}") from None
-    coords = res["point_coords"]
-    label = {"GAMMA": "G"}
-    points = []
-    for start, end in res["path"]:
-        if points and points[-1][0] != label.get(start, start):
-            points.append(None)
-        if not points or points[-1] is None:
-            points.append((label.get(start, start), coords[start]))
-        points.append((label.get(end, end), coords[end]))
-    return points
 
 
 def connect_bands(eigenvectors: np.ndarray, breaks=()) -> np.ndarray:
@@ -251,8 +221,8 @@ class BandStructure:
 
     def write_band_yaml(self, filename: str = "band.yaml", force: bool = False, **kwargs):
         """Write phonopy's ``band.yaml`` (frequencies in Hz) so ``phonopy-bandplot`` reads
-        it; see :func:`granphon.io.phonopy.write_band_yaml`."""
-        from .io.phonopy import write_band_yaml
+        it; see :func:`granphon.io.band_yaml.write_band_yaml`."""
+        from .io.band_yaml import write_band_yaml
 
         write_band_yaml(self, filename, force=force, **kwargs)
 

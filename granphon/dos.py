@@ -13,8 +13,9 @@ is split by its kinetic-energy weights (:attr:`granphon.dynamics.Modes.translati
 ``sum_b |e_u|^2`` and ``g_R`` by its rotational fraction ``sum_b |e_w|^2``.
 
 Symmetry: the mesh is reduced to irreducible points with spglib's
-``get_ir_reciprocal_mesh`` on the diameter-scaled cell.  Rotations of the beads are
-axial vectors while spglib's point group acts on polar ones, but ``omega(S k) =
+``get_ir_reciprocal_mesh`` on the diameter-scaled cell
+(:func:`granphon.spacegroup.irreducible_mesh`, re-exported here).  Rotations of the
+beads are axial vectors while spglib's point group acts on polar ones, but ``omega(S k) =
 omega(k)`` for every operation ``S`` of the packing's space group, and the
 translational/rotational weights are invariant too (``|det S| = 1``), so the
 irreducible mesh gives exactly the full-mesh DOS (tested).
@@ -30,8 +31,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .build import length_scale
 from .errors import GranphonError, check_int
+from .spacegroup import as_mesh, irreducible_mesh
 
 __all__ = ["DensityOfStates", "density_of_states", "irreducible_mesh", "mesh_kpoints"]
 
@@ -121,71 +122,14 @@ class DensityOfStates:
         return 2 * np.pi * getattr(self, part)
 
 
-def _mesh(mesh) -> tuple:
-    try:
-        arr = np.asarray(mesh)
-        if arr.ndim == 0:
-            arr = np.full(3, arr)
-        if arr.shape != (3,) or not np.all(arr == np.round(arr)):
-            raise ValueError
-        arr = arr.astype(int)
-    except (TypeError, ValueError):
-        raise GranphonError(
-            f"mesh must be an integer or three integers (k-points along each reciprocal "
-            f"vector), got {mesh!r}"
-        ) from None
-    if np.any(arr < 1):
-        raise GranphonError(f"mesh numbers must be at least 1, got {arr.tolist()}")
-    return tuple(int(x) for x in arr)
-
-
 def mesh_kpoints(crystal, mesh) -> np.ndarray:
     """All points of the Gamma-centred mesh as Cartesian wave vectors (N, 3), rad/m
     (fractional coordinates ``i / n`` in ``[-1/2, 1/2)``)."""
-    mesh = _mesh(mesh)
+    mesh = as_mesh(mesh)
     grid = np.stack(np.meshgrid(*[np.arange(n) for n in mesh], indexing="ij"), -1).reshape(-1, 3)
     frac = grid / np.array(mesh)
     frac = frac - np.round(frac + 1e-12)  # fold into the first zone-like box
     return frac @ crystal.reciprocal_cell
-
-
-def irreducible_mesh(crystal, mesh, symprec: float = 1e-5):
-    """Irreducible points of a Gamma-centred mesh (spglib, with time reversal).
-
-    Parameters
-    ----------
-    crystal : GranularCrystal
-    mesh : int or (3,) ints
-    symprec : float
-        Symmetry tolerance relative to the bead diameter.
-
-    Returns
-    -------
-    k : ndarray (N_ir, 3)
-        Cartesian wave vectors, rad/m.
-    weights : ndarray (N_ir,) of int
-        Number of mesh points each represents (sum = ``n1 n2 n3``).
-    """
-    import spglib
-
-    from .build import _species
-
-    mesh = _mesh(mesh)
-    spglib.error.OLD_ERROR_HANDLING = False
-    scale = length_scale(crystal.atoms)
-    cell = (crystal.cell / scale, crystal.atoms.get_scaled_positions(), _species(crystal.atoms))
-    try:
-        mapping, grid = spglib.get_ir_reciprocal_mesh(
-            mesh, cell, is_shift=[0, 0, 0], symprec=symprec
-        )
-    except Exception as exc:  # spglib.error.SpglibError
-        raise GranphonError(
-            f"spglib could not reduce the mesh ({exc}); use symmetry=False"
-        ) from exc
-    ir, weights = np.unique(mapping, return_counts=True)
-    frac = grid[ir] / np.array(mesh)
-    frac = frac - np.round(frac + 1e-12)
-    return frac @ crystal.reciprocal_cell, weights
 
 
 #: Gaussians are summed within this many widths of their centre (e^-40.5 beyond).
@@ -275,7 +219,7 @@ def density_of_states(
     """
     if method not in ("gaussian", "histogram"):
         raise GranphonError(f"unknown DOS method {method!r}: use 'gaussian' or 'histogram'")
-    mesh = _mesh(mesh)
+    mesh = as_mesh(mesh)
     npoints = check_int("npoints", npoints, 10)
     if symmetry:
         k, weights = irreducible_mesh(crystal, mesh)

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import GranphonError
+from .spacegroup import inversion_permutation
 
 __all__ = ["DynamicalMatrix", "Modes", "as_kpoints", "mode_labels", "mode_character"]
 
@@ -142,33 +143,6 @@ def _negligible(part, whole) -> bool:
     return not np.size(part) or np.abs(part).max() <= 1e-12 * scale
 
 
-def _inversion_permutation(crystal) -> np.ndarray | None:
-    """Bead permutation of an inversion symmetry ``x -> -x + t`` of the packing, or None.
-
-    If bead 0 goes to bead j, then ``t = x_0 + x_j``: the n candidates are tried at once
-    (beads of different diameter or density never map onto each other).
-    """
-    from .build import _species
-
-    atoms = crystal.atoms
-    frac = atoms.get_scaled_positions()
-    species = _species(atoms)
-    cell = np.asarray(atoms.cell)
-    tol = 1e-6 * float(np.min(atoms.arrays["diameter"]))
-    t = frac[0] + frac  # (n_candidates, 3)
-    image = t[:, None, :] - frac[None, :, :]  # image of bead i under candidate c
-    diff = image[:, :, None, :] - frac[None, None, :, :]
-    diff -= np.round(diff)
-    dist = np.linalg.norm(diff @ cell, axis=-1)  # (c, i, j)
-    dist[:, species[:, None] != species[None, :]] = np.inf
-    perm = np.argmin(dist, axis=2)
-    close = np.take_along_axis(dist, perm[:, :, None], 2)[:, :, 0] < tol
-    for c in np.flatnonzero(close.all(axis=1)):
-        if len(np.unique(perm[c])) == len(frac):
-            return perm[c]
-    return None
-
-
 class DynamicalMatrix:
     """Batched ``D(k)`` of a :class:`~granphon.GranularCrystal`.
 
@@ -224,7 +198,7 @@ class DynamicalMatrix:
         # complex one -- gives the same omega.  For a Bravais packing V = diag(i for u, 1
         # for w): rotations move a quarter period out of phase with displacements.
         self.real_form = False
-        perm = _inversion_permutation(crystal) if self._dense else None
+        perm = inversion_permutation(crystal.atoms) if self._dense else None
         if perm is not None:
             R = np.diag([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
             P = np.kron(np.eye(n)[perm], R)  # block (pi(i), i) = R
