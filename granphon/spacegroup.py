@@ -102,7 +102,7 @@ def _call_spglib(
         except (*_spglib_error_types(), *errors) as exc:
             raise GranphonError(f"spglib could not {what}: {exc}; {fix}") from None
         if out is None:
-            message = getattr(spglib, "get_error_message", lambda: "")() or "no reason given"
+            message = getattr(spglib, "get_error_message", lambda: "")() or "it returned no result"
             raise GranphonError(f"spglib could not {what}: {message}; {fix}")
     return out
 
