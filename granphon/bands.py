@@ -14,7 +14,9 @@ TR branch ends at X as a pure rotation: labels are per point, not per branch).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -219,7 +221,9 @@ class BandStructure:
             raise GranphonError(f"unknown unit {unit!r}: use 'Hz', 'kHz' or 'rad/s'")
         return AseBS(self.path, np.sort(self.omega, axis=1)[None] * factor, reference=0.0)
 
-    def write_band_yaml(self, filename: str = "band.yaml", force: bool = False, **kwargs):
+    def write_band_yaml(
+        self, filename: str | os.PathLike = "band.yaml", force: bool = False, **kwargs: Any
+    ) -> None:
         """Write phonopy's ``band.yaml`` (frequencies in Hz) so ``phonopy-bandplot`` reads
         it; see :func:`granphon.io.band_yaml.write_band_yaml`."""
         from .io.band_yaml import write_band_yaml

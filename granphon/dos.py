@@ -28,11 +28,16 @@ or ``"histogram"`` (bins of the frequency grid, exact integral).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import GranphonError, check_int
 from .spacegroup import as_mesh, irreducible_mesh
+
+if TYPE_CHECKING:
+    from .crystal import GranularCrystal
 
 __all__ = ["DensityOfStates", "density_of_states", "irreducible_mesh", "mesh_kpoints"]
 
@@ -122,7 +127,7 @@ class DensityOfStates:
         return 2 * np.pi * getattr(self, part)
 
 
-def mesh_kpoints(crystal, mesh) -> np.ndarray:
+def mesh_kpoints(crystal: GranularCrystal, mesh: int | ArrayLike) -> np.ndarray:
     """All points of the Gamma-centred mesh as Cartesian wave vectors (N, 3), rad/m
     (fractional coordinates ``i / n`` in ``[-1/2, 1/2)``)."""
     mesh = as_mesh(mesh)
@@ -182,8 +187,8 @@ def _broaden(omega_grid, freqs, weights, method, sigma):
 
 
 def density_of_states(
-    crystal,
-    mesh=(20, 20, 20),
+    crystal: GranularCrystal,
+    mesh: int | ArrayLike = (20, 20, 20),
     sigma: float | None = None,
     method: str = "gaussian",
     npoints: int = 1000,

@@ -227,7 +227,7 @@ def irreducible_mesh(
     return frac @ crystal.reciprocal_cell, weights
 
 
-def seekpath_points(crystal: GranularCrystal) -> list:
+def seekpath_points(crystal: GranularCrystal) -> list[tuple[str, np.ndarray] | None]:
     """seekpath's suggested path (HPKOT convention) as explicit points in the crystal's
     own reciprocal basis, from ``seekpath.get_path_orig_cell`` (which, unlike
     ``seekpath.get_path``, keeps the user's orientation); ``None`` marks a jump.
