@@ -20,6 +20,7 @@ from granphon.dos import density_of_states
 from granphon.io.phonopy import (
     HZ_FACTOR,
     k_to_q,
+    minimal_supercell,
     pseudo_atoms,
     q_to_k,
     read_band_yaml,
@@ -157,6 +158,11 @@ def test_too_small_supercell_is_refused(fcc):
         to_phonopy(fcc, supercell=2)
     with pytest.raises(GranphonError, match="supercell"):
         to_phonopy(fcc, supercell="big")
+
+
+def test_minimal_supercell_validates_its_size(fcc):
+    with pytest.raises(GranphonError, match="max_size"):
+        minimal_supercell(fcc, max_size="big")
 
 
 def test_wave_vector_conversion_round_trips(fcc_ph):

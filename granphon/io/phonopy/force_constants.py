@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...errors import GranphonError
+from ...errors import GranphonError, check_int
 
 if TYPE_CHECKING:
     from phonopy.structure.cells import Supercell
@@ -53,6 +53,7 @@ def minimal_supercell(crystal: GranularCrystal, max_size: int = 8) -> np.ndarray
     GranphonError
         No diagonal supercell up to ``max_size`` along each axis works.
     """
+    max_size = check_int("max_size", max_size, 1)
     vectors = crystal.contacts.vector
     cell = crystal.cell
     candidates = sorted(
