@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import GranphonError, check_int
-from .spacegroup import as_mesh, irreducible_mesh
+from .spacegroup import as_mesh, grid_kpoints, irreducible_mesh
 
 if TYPE_CHECKING:
     from .crystal import GranularCrystal
@@ -132,9 +132,7 @@ def mesh_kpoints(crystal: GranularCrystal, mesh: int | ArrayLike) -> np.ndarray:
     (fractional coordinates ``i / n`` in ``[-1/2, 1/2)``)."""
     mesh = as_mesh(mesh)
     grid = np.stack(np.meshgrid(*[np.arange(n) for n in mesh], indexing="ij"), -1).reshape(-1, 3)
-    frac = grid / np.array(mesh)
-    frac = frac - np.round(frac + 1e-12)  # fold into the first zone-like box
-    return frac @ crystal.reciprocal_cell
+    return grid_kpoints(crystal, grid, mesh)
 
 
 #: Gaussians are summed within this many widths of their centre (e^-40.5 beyond).

@@ -6,7 +6,8 @@ because its tolerances assume lengths of order one.  Built on that cell:
 
 * :func:`symmetry`: the space group (:class:`SymmetryReport`), also
   ``granphon.symmetry``;
-* :func:`irreducible_mesh`: irreducible points of a Gamma-centred k-mesh, for the DOS;
+* :func:`irreducible_mesh`: irreducible points of a Gamma-centred k-mesh, for the DOS
+  (with the mesh checks :func:`as_mesh` and the folding :func:`grid_kpoints`);
 * :func:`seekpath_points`: seekpath's suggested band path in the user's orientation;
 * :func:`inversion_permutation`: the bead permutation of an inversion centre, which
   lets :class:`granphon.dynamics.DynamicalMatrix` use the real eigensolver.
@@ -49,6 +50,7 @@ __all__ = [
     "SymmetryReport",
     "symmetry",
     "as_mesh",
+    "grid_kpoints",
     "irreducible_mesh",
     "seekpath_points",
     "inversion_permutation",
@@ -188,6 +190,16 @@ def as_mesh(mesh: int | ArrayLike) -> tuple[int, int, int]:
     return tuple(int(x) for x in arr)
 
 
+def grid_kpoints(
+    crystal: GranularCrystal, grid: ArrayLike, mesh: tuple[int, int, int]
+) -> np.ndarray:
+    """Integer mesh addresses ``grid`` (N, 3) of an ``n1 x n2 x n3`` mesh as Cartesian
+    wave vectors (N, 3) in rad/m, folded to fractional coordinates in ``[-1/2, 1/2)``."""
+    frac = np.asarray(grid) / np.array(mesh)
+    frac = frac - np.round(frac + 1e-12)  # fold into the first zone-like box
+    return frac @ crystal.reciprocal_cell
+
+
 def irreducible_mesh(
     crystal: GranularCrystal, mesh: int | ArrayLike, symprec: float = 1e-5
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -222,9 +234,7 @@ def irreducible_mesh(
         fix="use symmetry=False",
     )
     ir, weights = np.unique(mapping, return_counts=True)
-    frac = grid[ir] / np.array(mesh)
-    frac = frac - np.round(frac + 1e-12)
-    return frac @ crystal.reciprocal_cell, weights
+    return grid_kpoints(crystal, grid[ir], mesh), weights
 
 
 def seekpath_points(crystal: GranularCrystal) -> list[tuple[str, np.ndarray] | None]:
