@@ -10,11 +10,12 @@ propagation in ordered granular materials"; its beads and crystal are
 :func:`paper_glass` and :func:`paper_crystal` (:mod:`granphon.paper`).
 """
 
-from .build import bcc, fcc, hcp, lattice, make_packing, sc, symmetry
+from .build import bcc, fcc, hcp, lattice, make_packing, sc
 from .contacts import HertzMindlin, LinearContact
 from .crystal import GranularCrystal
 from .errors import GranphonError
 from .paper import paper_crystal, paper_glass
+from .spacegroup import symmetry
 
 __version__ = "0.1.0"
 
