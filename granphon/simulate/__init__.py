@@ -26,17 +26,24 @@ frequency below ``accuracy`` frequency bins.
 
 from __future__ import annotations
 
-import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..contacts import HertzMindlin
 from ..errors import GranphonError, check_int, check_positive
-from .integrate import HertzKernel, LinearKernel, max_stable_step
+from .excitation import (
+    EXCITATIONS,
+    Excitation,
+    InitialState,
+    check_excitation,
+    initial_state,
+    resolve_excitation,
+)
+from .integrate import HertzKernel, LinearKernel
 from .spectral import MIN_SAMPLES, Ridges, dispersion_map, find_ridges
 from .supercell import LayeredSupercell, layered_supercell
+from .timestep import choose_time_step, supercell_omega_max, time_step
 
 __all__ = [
     "wave_propagation",
@@ -52,11 +59,10 @@ __all__ = [
     "initial_state",
     "supercell_omega_max",
     "EXCITATIONS",
+    "Excitation",
+    "resolve_excitation",
     "COMPONENTS",
 ]
-
-#: Built-in excitations of the second layer (paper, Sec. ``secsimu``).
-EXCITATIONS = ("L", "T", "R")
 
 #: Signals recorded per layer: velocity ``v``, angular velocity ``w``, displacement ``u``,
 #: rotation ``r``; along ``l`` (propagation), ``t1``, ``t2`` (transverse) or x, y, z.
@@ -66,23 +72,6 @@ COMPONENTS = tuple(f"{q}_{a}" for q in "vwur" for a in ("l", "t1", "t2", "x", "y
 
 #: Runs with more bead-steps than this show a progress bar by default.
 PROGRESS_BEAD_STEPS = 5e7
-
-
-@dataclass(frozen=True)
-class InitialState:
-    """A user-given initial state of the supercell.
-
-    Attributes
-    ----------
-    displacement : array (N, 6) or (n_layers, 6), optional
-        ``(u_x, u_y, u_z, w_x, w_y, w_z)`` per bead (m, rad), or per layer (applied to
-        every bead of the layer).  Bead order and layers: :func:`layered_supercell`.
-    velocity : array (N, 6) or (n_layers, 6), optional
-        Velocities and angular velocities (m/s, rad/s), same layouts.
-    """
-
-    displacement: np.ndarray | None = None
-    velocity: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -108,114 +97,6 @@ class EnergyHistory:
         """Largest relative deviation ``max |E_n - E_0| / E_0`` of ``which`` energy."""
         e = getattr(self, which)
         return float(np.max(np.abs(e - e[0])) / abs(e[0]))
-
-
-def choose_time_step(
-    omega_max: float, sample_dt: float, n_samples: int, accuracy: float = 0.5
-) -> tuple[float, int]:
-    """Verlet step (s) and steps per sample for an accurate dispersion map.
-
-    The step divides ``sample_dt`` and keeps the Verlet frequency shift of the fastest
-    mode, ``(2/dt) arcsin(omega_max dt / 2) - omega_max``, below ``accuracy`` times the
-    frequency bin ``2 pi / (n_samples sample_dt)``.
-
-    Returns
-    -------
-    dt : float
-        Time step, s.
-    substeps : int
-        ``sample_dt / dt``.
-    """
-    if not 0 < accuracy:
-        raise GranphonError(f"accuracy must be a positive number of bins, got {accuracy!r}")
-    tol = accuracy * 2 * np.pi / (n_samples * sample_dt)
-    n = max(1, math.ceil(sample_dt * omega_max / 1.9))
-    while True:
-        dt = sample_dt / n
-        shift = 2 / dt * np.arcsin(min(1.0, omega_max * dt / 2)) - omega_max
-        if shift <= tol:
-            return dt, n
-        n += 1
-
-
-def _per_bead(arr, sc: LayeredSupercell, name: str) -> np.ndarray:
-    if arr is None:
-        return np.zeros((sc.n_beads, 6))
-    a = np.asarray(arr, float)
-    if a.shape == (sc.n_layers, 6):
-        a = a[sc.layer]
-    if a.shape != (sc.n_beads, 6):
-        raise GranphonError(
-            f"initial {name} must have shape (n_beads, 6) = {(sc.n_beads, 6)} or (n_layers, 6) "
-            f"= {(sc.n_layers, 6)} (SI: m and rad, or m/s and rad/s), got {a.shape}"
-        )
-    if not np.all(np.isfinite(a)):
-        raise GranphonError(f"initial {name} contains NaN or infinite values")
-    return np.ascontiguousarray(a)
-
-
-def _check_excitation(excitation) -> None:
-    if isinstance(excitation, InitialState):
-        return
-    if not isinstance(excitation, str) or excitation.upper() not in EXCITATIONS:
-        raise GranphonError(
-            f"unknown excitation {excitation!r}: use 'L' (velocity along the propagation "
-            "direction), 'T' (transverse velocity), 'R' (angular velocity and rotation about "
-            "the propagation direction) or a granphon.simulate.InitialState"
-        )
-
-
-def initial_state(
-    excitation,
-    sc: LayeredSupercell,
-    amplitude: float = 1e-5,
-    polarization=None,
-    omega_max: float | None = None,
-):
-    """Initial displacements and velocities of every bead for an excitation.
-
-    Parameters are those of :func:`wave_propagation` (``sc`` the supercell,
-    ``omega_max`` in rad/s, needed by ``"R"``; default: the supercell's).
-
-    Returns
-    -------
-    q0 : ndarray (N, 6)
-        Displacements and rotations, m and rad.
-    v0 : ndarray (N, 6)
-        Velocities and angular velocities, m/s and rad/s.
-    """
-    if omega_max is None:
-        omega_max = supercell_omega_max(sc)
-    _check_excitation(excitation)
-    if isinstance(excitation, InitialState):
-        return (
-            _per_bead(excitation.displacement, sc, "displacement"),
-            _per_bead(excitation.velocity, sc, "velocity"),
-        )
-    kind = excitation.upper()
-    q0 = np.zeros((sc.n_beads, 6))
-    v0 = np.zeros((sc.n_beads, 6))
-    excited = sc.layer == 1  # the paper's "second layer"
-    d = sc.direction
-    if kind == "L":
-        v0[excited, :3] = amplitude * d
-    elif kind == "T":
-        t = sc.transverse[0] if polarization is None else np.asarray(polarization, float)
-        if t.shape != (3,) or not np.all(np.isfinite(t)) or np.linalg.norm(t) == 0:
-            raise GranphonError(f"polarization must be a non-zero 3-vector, got {polarization!r}")
-        t = t - (t @ d) * d
-        if np.linalg.norm(t) < 1e-9:
-            raise GranphonError(
-                "polarization is parallel to the propagation direction: a T excitation needs "
-                "a transverse vector (or use excitation='L')"
-            )
-        v0[excited, :3] = amplitude * t / np.linalg.norm(t)
-    else:  # R: angular velocity and rotation angle about the direction
-        radius = sc.crystal.diameter[sc.basis[excited]][:, None] / 2
-        spin = amplitude / radius  # rad/s, the contact-point speed equals the amplitude
-        v0[excited, 3:] = spin * d
-        q0[excited, 3:] = spin / omega_max * d  # rad; comparable spectral weight
-    return q0, v0
 
 
 class WavePropagation:
@@ -412,12 +293,6 @@ def _layer_average(sc: LayeredSupercell):
     return average
 
 
-def supercell_omega_max(sc: LayeredSupercell) -> float:
-    """Highest angular frequency (rad/s) of the supercell: the crystal's modes at the
-    Bloch vectors the supercell folds onto its Gamma point."""
-    return float(np.max(sc.crystal.omega(sc.kpoints)))
-
-
 def wave_propagation(
     crystal,
     excitation="L",
@@ -500,36 +375,10 @@ def wave_propagation(
         )
     sample_dt = check_positive("sample_dt (s)", sample_dt)
     amplitude = check_positive("amplitude (m/s)", amplitude)
-    _check_excitation(excitation)
+    check_excitation(excitation)
     sc = layered_supercell(crystal, n_layers, cross_section, direction)
     omega_max = supercell_omega_max(sc)
-    if dt is None:
-        dt, substeps = choose_time_step(omega_max, sample_dt, n_samples, accuracy)
-    else:
-        dt = check_positive("dt (s)", dt)
-        if dt * omega_max >= 2.0:
-            raise GranphonError(
-                f"time step dt = {dt:.4g} s is unstable: velocity Verlet needs dt * omega_max "
-                f"< 2, and the highest frequency of this supercell is omega_max = "
-                f"{omega_max:.4g} rad/s (dt * omega_max = {dt * omega_max:.3g}); use dt < "
-                f"{max_stable_step(omega_max):.4g} s, or leave dt=None to choose it from "
-                "omega_max"
-            )
-        ratio = sample_dt / dt
-        substeps = int(round(ratio))
-        if substeps < 1 or abs(ratio - substeps) > 1e-9 * ratio:
-            raise GranphonError(
-                f"dt = {dt:.6g} s must divide sample_dt = {sample_dt:.6g} s (ratio {ratio:.6g}): "
-                f"use e.g. dt = {sample_dt / max(1, math.ceil(ratio)):.6g} s"
-            )
-        dt = sample_dt / substeps
-    if sample_dt * omega_max >= np.pi:
-        warnings.warn(
-            f"sample_dt = {sample_dt:.4g} s undersamples the highest frequency "
-            f"(omega_max = {omega_max:.4g} rad/s > Nyquist {np.pi / sample_dt:.4g} rad/s): the "
-            "map will alias; use sample_dt < pi / omega_max",
-            stacklevel=2,
-        )
+    dt, substeps = time_step(dt, omega_max, sample_dt, n_samples, accuracy)
     hertz = None
     if nonlinear is True:
         hertz = crystal.contact
