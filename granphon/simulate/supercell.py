@@ -17,17 +17,24 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import GranphonError
+
+if TYPE_CHECKING:
+    from ase import Atoms
+
+    from ..crystal import GranularCrystal
 
 __all__ = ["LayeredSupercell", "layered_supercell"]
 
 _SEARCH = 6  # range of integer coefficients searched for lattice vectors
 
 
-def _as_direction(direction) -> np.ndarray:
+def _as_direction(direction: ArrayLike) -> np.ndarray:
     try:
         d = np.asarray(direction, float).reshape(3)
     except (TypeError, ValueError):
@@ -140,7 +147,7 @@ class LayeredSupercell:
         are the crystal's modes at these wave vectors.
     """
 
-    crystal: object
+    crystal: GranularCrystal
     direction: np.ndarray
     transverse: np.ndarray
     miller: np.ndarray
@@ -177,7 +184,7 @@ class LayeredSupercell:
         """Length of the box along the propagation direction, m."""
         return self.n_layers * self.layer_spacing
 
-    def to_atoms(self):
+    def to_atoms(self) -> Atoms:
         """The supercell as a packing (:class:`ase.Atoms`, positions in m), e.g. to build
         an independent :class:`~granphon.GranularCrystal` of it."""
         from ase import Atoms
@@ -188,11 +195,127 @@ class LayeredSupercell:
         return atoms
 
 
+def _check_size(n_layers: int, cross_section: tuple[int, int]) -> tuple[int, int, int]:
+    """``n_layers, c1, c2`` as integers, or a GranphonError."""
+    try:
+        n_layers_i = int(n_layers)
+    except (TypeError, ValueError):
+        raise GranphonError(f"n_layers must be a positive integer, got {n_layers!r}") from None
+    if n_layers_i != n_layers or n_layers_i < 4:
+        raise GranphonError(
+            f"n_layers must be an integer >= 4 (a wavelength needs several layers), got "
+            f"{n_layers!r}"
+        )
+    try:
+        c1, c2 = (int(c) for c in cross_section)
+        bad = (c1, c2) != tuple(cross_section) or c1 < 1 or c2 < 1
+    except (TypeError, ValueError):
+        bad = True
+    if bad:
+        raise GranphonError(
+            f"cross_section must be two positive integers (repetitions of the in-plane lattice "
+            f"vectors, the paper's is (4, 4)), got {cross_section!r}"
+        )
+    return n_layers_i, c1, c2
+
+
+@dataclass(frozen=True)
+class _Stacking:
+    """The primitive lattice seen along a direction ``d``.
+
+    ``hkl``: Miller indices of the planes; ``basis``: integer rows ``m1, m2, m3``
+    (unimodular, ``m1, m2`` in-plane); ``stack``: the stacking vector in that basis,
+    ``(alpha0, beta0, p)`` (it crosses ``p`` primitive planes); ``G``: the planes'
+    reciprocal vector (rad/m); ``per_plane``: layers per primitive plane;
+    ``sub``: sub-layer ``0 .. per_plane - 1`` of each basis bead.
+    """
+
+    hkl: np.ndarray
+    basis: np.ndarray
+    stack: np.ndarray
+    G: np.ndarray
+    per_plane: int
+    sub: np.ndarray
+
+    @property
+    def period(self) -> int:
+        """Layers after which the lattice repeats along ``d``."""
+        return self.per_plane * int(self.stack[2])
+
+
+def _stacking(crystal: GranularCrystal, d: np.ndarray) -> _Stacking:
+    """The planes, in-plane basis, stacking vector and sub-layers along ``d``."""
+    A = crystal.cell
+    hkl = _miller(A, d)
+    m1, m2, m3 = _in_plane_basis(A, hkl)
+    Mm = np.array([m1, m2, m3])
+    stack = np.rint(_stacking_vector(A, hkl, m3) @ np.linalg.inv(Mm)).astype(int)
+    G = hkl @ crystal.reciprocal_cell
+    # sub-layers of the basis within one primitive plane
+    s_b = crystal.atoms.get_positions() @ G / (2 * np.pi)
+    s0 = s_b.min()
+    frac = np.mod(s_b - s0, 1.0)
+    frac[frac > 1 - 1e-6] = 0.0
+    distinct = np.unique(np.round(frac, 6))
+    m = len(distinct)
+    if not np.allclose(distinct, np.arange(m) / m, atol=1e-6):
+        raise GranphonError(
+            f"the beads do not form equally spaced layers normal to {d.round(6).tolist()} "
+            f"(plane positions {distinct.tolist()} of the period): the layer averages would be "
+            "ill-defined; choose another direction"
+        )
+    sub = np.rint((s_b - s0) * m).astype(int)
+    return _Stacking(hkl=hkl, basis=Mm, stack=stack, G=G, per_plane=m, sub=sub)
+
+
+def _neighbour_tables(
+    crystal: GranularCrystal, st: _Stacking, coords: np.ndarray, box: tuple[int, int, int]
+) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Per basis bead ``b``: the supercell indices of the bead and its contact partners
+    in every cell (n_cells, 1 + C_b), and the contacts' ids (C_b,)."""
+    c1, c2, P = box
+    reps = P // int(st.stack[2])
+
+    def cell_index(c):  # c (..., 3) integer m-coords -> cell index in the box
+        a, b, g = c[..., 0], c[..., 1], c[..., 2]
+        q = np.floor_divide(g, P)
+        g = g - q * P
+        a = np.mod(a - q * reps * st.stack[0], c1)
+        b = np.mod(b - q * reps * st.stack[1], c2)
+        return (g * c1 + a) * c2 + b
+
+    con = crystal.contacts
+    n_b = crystal.n_beads
+    shift_m = np.rint(con.shift @ np.linalg.inv(st.basis)).astype(int)  # (E, 3) in m-basis
+    cells = np.arange(len(coords))
+    neighbours, contact_ids = [], []
+    for b in range(n_b):
+        ids = np.flatnonzero(con.i == b)
+        target = cell_index(coords[:, None, :] + shift_m[ids][None])  # (n_cells, C_b)
+        nb = np.empty((len(coords), 1 + len(ids)), np.intp)
+        nb[:, 0] = cells * n_b + b
+        nb[:, 1:] = target * n_b + con.j[ids][None]
+        neighbours.append(nb)
+        contact_ids.append(ids)
+    return neighbours, contact_ids
+
+
+def _folded_kpoints(A: np.ndarray, st: _Stacking, box: tuple[int, int, int]) -> np.ndarray:
+    """The Bloch vectors (rad/m) the supercell folds onto its Gamma point, (n_cells, 3)."""
+    c1, c2, P = box
+    reps = P // int(st.stack[2])
+    Bm = 2 * np.pi * np.linalg.inv(st.basis @ A).T  # dual of the m-basis, rows
+    j1, j2, j3 = np.meshgrid(np.arange(c1), np.arange(c2), np.arange(P), indexing="ij")
+    k1, k2 = j1.ravel() / c1, j2.ravel() / c2
+    k3 = (j3.ravel() - reps * (k1 * st.stack[0] + k2 * st.stack[1])) / P
+    return np.stack([k1, k2, k3], 1) @ Bm
+
+
 def layered_supercell(
-    crystal,
+    crystal: GranularCrystal,
     n_layers: int = 200,
     cross_section: tuple[int, int] = (4, 4),
-    direction=(1.0, 0.0, 0.0),
+    direction: ArrayLike = (1.0, 0.0, 0.0),
 ) -> LayeredSupercell:
     """Build the periodic layered supercell of the paper's simulation (Sec. ``secsimu``).
 
@@ -221,113 +344,43 @@ def layered_supercell(
         that does not fit the stacking period; a bad cross section.
     """
     d = _as_direction(direction)
-    try:
-        n_layers_i = int(n_layers)
-    except (TypeError, ValueError):
-        raise GranphonError(f"n_layers must be a positive integer, got {n_layers!r}") from None
-    if n_layers_i != n_layers or n_layers_i < 4:
+    n_layers, c1, c2 = _check_size(n_layers, cross_section)
+    st = _stacking(crystal, d)
+    if n_layers % st.period:
         raise GranphonError(
-            f"n_layers must be an integer >= 4 (a wavelength needs several layers), got "
-            f"{n_layers!r}"
-        )
-    try:
-        c1, c2 = (int(c) for c in cross_section)
-        bad = (c1, c2) != tuple(cross_section) or c1 < 1 or c2 < 1
-    except (TypeError, ValueError):
-        bad = True
-    if bad:
-        raise GranphonError(
-            f"cross_section must be two positive integers (repetitions of the in-plane lattice "
-            f"vectors, the paper's is (4, 4)), got {cross_section!r}"
+            f"n_layers = {n_layers} does not fit the lattice: along {d.round(6).tolist()} the "
+            f"stacking repeats every {st.period} layers, so n_layers must be a multiple of "
+            f"{st.period} (e.g. {st.period * max(1, round(n_layers / st.period))})"
         )
     A = crystal.cell
-    hkl = _miller(A, d)
-    m1, m2, m3 = _in_plane_basis(A, hkl)
-    T = _stacking_vector(A, hkl, m3)
-    Mm = np.array([m1, m2, m3])
-    Mm_inv = np.linalg.inv(Mm)
-    T_m = np.rint(T @ Mm_inv).astype(int)  # (alpha0, beta0, p)
-    p = int(T_m[2])
-    recip = crystal.reciprocal_cell
-    G = hkl @ recip
-    # sub-layers of the basis within one primitive plane
-    s_b = crystal.atoms.get_positions() @ G / (2 * np.pi)
-    s0 = s_b.min()
-    frac = np.mod(s_b - s0, 1.0)
-    frac[frac > 1 - 1e-6] = 0.0
-    distinct = np.unique(np.round(frac, 6))
-    m = len(distinct)
-    if not np.allclose(distinct, np.arange(m) / m, atol=1e-6):
-        raise GranphonError(
-            f"the beads do not form equally spaced layers normal to {d.round(6).tolist()} "
-            f"(plane positions {distinct.tolist()} of the period): the layer averages would be "
-            "ill-defined; choose another direction"
-        )
-    period = m * p
-    if n_layers_i % period:
-        raise GranphonError(
-            f"n_layers = {n_layers_i} does not fit the lattice: along {d.round(6).tolist()} the "
-            f"stacking repeats every {period} layers, so n_layers must be a multiple of "
-            f"{period} (e.g. {period * max(1, round(n_layers_i / period))})"
-        )
-    P = n_layers_i // m  # primitive planes in the box
-    reps = P // p
-    n_b = crystal.n_beads
+    P = n_layers // st.per_plane  # primitive planes in the box
+    box = (c1, c2, P)
     n_cells = c1 * c2 * P
     # cells (gamma, alpha, beta) in the (m1, m2, m3) basis
     gam, alp, bet = np.meshgrid(np.arange(P), np.arange(c1), np.arange(c2), indexing="ij")
     coords = np.stack([alp.ravel(), bet.ravel(), gam.ravel()], 1)  # (n_cells, 3) in m-basis
-    lattice_pts = (coords @ Mm) @ A  # Cartesian
-    x_b = crystal.atoms.get_positions()
-    positions = (lattice_pts[:, None, :] + x_b[None]).reshape(-1, 3)
-    basis = np.tile(np.arange(n_b), n_cells)
-    sub = np.rint((s_b - s0) * m).astype(int)  # (n_b,)
-    layer = np.mod(coords[:, 2][:, None] * m + sub[None], n_layers_i).ravel()
-
-    def cell_index(c):  # c (..., 3) integer m-coords -> cell index in the box
-        a, b, g = c[..., 0], c[..., 1], c[..., 2]
-        q = np.floor_divide(g, P)
-        g = g - q * P
-        a = np.mod(a - q * reps * T_m[0], c1)
-        b = np.mod(b - q * reps * T_m[1], c2)
-        return (g * c1 + a) * c2 + b
-
-    con = crystal.contacts
-    shift_m = np.rint(con.shift @ Mm_inv).astype(int)  # (E, 3) in m-basis
-    cells = np.arange(n_cells)
-    neighbours, contact_ids = [], []
-    for b in range(n_b):
-        ids = np.flatnonzero(con.i == b)
-        target = cell_index(coords[:, None, :] + shift_m[ids][None])  # (n_cells, C_b)
-        nb = np.empty((n_cells, 1 + len(ids)), np.intp)
-        nb[:, 0] = cells * n_b + b
-        nb[:, 1:] = target * n_b + con.j[ids][None]
-        neighbours.append(nb)
-        contact_ids.append(ids)
-    sc_cell = np.array([c1 * m1, c2 * m2, reps * T]) @ A
-    # Bloch vectors folded onto the supercell's Gamma (see module docstring)
-    Bm = 2 * np.pi * np.linalg.inv(Mm @ A).T  # dual of the m-basis, rows
-    j1, j2, j3 = np.meshgrid(np.arange(c1), np.arange(c2), np.arange(P), indexing="ij")
-    k1, k2 = j1.ravel() / c1, j2.ravel() / c2
-    k3 = (j3.ravel() - reps * (k1 * T_m[0] + k2 * T_m[1])) / P
-    kpoints = np.stack([k1, k2, k3], 1) @ Bm
-    t1 = (m1 @ A) - ((m1 @ A) @ d) * d
+    lattice_pts = (coords @ st.basis) @ A  # Cartesian
+    positions = (lattice_pts[:, None, :] + crystal.atoms.get_positions()[None]).reshape(-1, 3)
+    layer = np.mod(coords[:, 2][:, None] * st.per_plane + st.sub[None], n_layers).ravel()
+    neighbours, contact_ids = _neighbour_tables(crystal, st, coords, box)
+    stack = (P // int(st.stack[2])) * (st.stack @ st.basis)  # integer, primitive basis
+    t1 = st.basis[0] @ A
+    t1 = t1 - (t1 @ d) * d
     t1 = t1 / np.linalg.norm(t1)
-    t2 = np.cross(d, t1)
     return LayeredSupercell(
         crystal=crystal,
         direction=d,
-        transverse=np.array([t1, t2]),
-        miller=hkl,
-        n_layers=n_layers_i,
+        transverse=np.array([t1, np.cross(d, t1)]),
+        miller=st.hkl,
+        n_layers=n_layers,
         cross_section=(c1, c2),
-        layer_spacing=float(2 * np.pi / np.linalg.norm(G) / m),
-        cell=sc_cell,
+        layer_spacing=float(2 * np.pi / np.linalg.norm(st.G) / st.per_plane),
+        cell=np.array([c1 * st.basis[0], c2 * st.basis[1], stack]) @ A,
         positions=positions,
-        basis=basis,
+        basis=np.tile(np.arange(crystal.n_beads), n_cells),
         layer=layer,
         n_cells=n_cells,
         neighbours=neighbours,
         contact_ids=contact_ids,
-        kpoints=kpoints,
+        kpoints=_folded_kpoints(A, st, box),
     )
