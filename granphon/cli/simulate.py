@@ -20,16 +20,17 @@ class Command:
     @staticmethod
     def add_arguments(parser) -> None:
         from granphon.cli.common import add_crystal_arguments, add_output_arguments
+        from granphon.simulate import EXCITATIONS
 
         add_crystal_arguments(parser)
         s = parser.add_argument_group("simulation")
         s.add_argument(
             "--excitation",
             default="L",
-            choices=["L", "T", "R"],
-            help="kick of the second layer: L velocity along the propagation "
-            "direction, T transverse velocity, R angular velocity and rotation "
-            "about the propagation direction",
+            choices=list(EXCITATIONS),
+            help="kick of the second layer: "
+            + ", ".join(f"{e.name} {e.meaning}" for e in EXCITATIONS.values())
+            + " (rotations also get a rotation angle)",
         )
         s.add_argument("--layers", type=int, default=200, help="number of layers")
         s.add_argument(
