@@ -244,7 +244,7 @@ def test_ridges_find_two_separated_tones_with_sub_bin_accuracy():
 
 
 # --- ridges on the discrete branches ---------------------------------------------------------
-_DOF = {"L": 0, "T": 1, "R": 3}
+_DOF = {"L": 0, "T": 1, "T2": 2, "R": 3, "RT": 5}  # Cartesian DOF of each kick along x
 
 
 def _excited_branches(crystal, k, excitation):
@@ -256,7 +256,7 @@ def _excited_branches(crystal, k, excitation):
 
 
 @pytest.mark.parametrize("fixture", ["fcc_crystal", "fcc_rolling"])
-@pytest.mark.parametrize("excitation", ["L", "T", "R"])
+@pytest.mark.parametrize("excitation", ["L", "T", "T2", "R", "RT"])
 def test_ridges_lie_on_discrete_branches_within_one_bin(fixture, excitation, request):
     crystal = request.getfixturevalue(fixture)
     res = wave_propagation(crystal, excitation, **SMALL)
