@@ -127,20 +127,21 @@ class Recorder:
         v += lay[1]
         v /= dt
         # sum M x y for x in (s, a), y in (q, s, a): one product
-        np.multiply(self._flat[1:], self._mass, out=self._weighted)
-        np.matmul(self._weighted, self._flat.T, out=self._gram)
-        ss, sa, aa, qa = self._gram[0, 1], self._gram[0, 2], self._gram[1, 2], self._gram[1, 0]
+        flat, gram = self._flat, self._gram
+        np.matmul(np.multiply(flat[1:], self._mass, out=self._weighted), flat.T, out=gram)
+        (_, ss, sa), (qa, _, aa) = gram.tolist()
         dt2 = dt * dt
-        kin = 0.5 * (ss - sa + 0.25 * aa) / dt2
-        self.kinetic[n] = kin
+        kinetic = 0.5 * (ss - sa + 0.25 * aa) / dt2
+        self.kinetic[n] = kinetic
         if self._hertz is None:
-            self.potential[n] = -0.5 * qa / dt2
+            potential = -0.5 * qa / dt2
+            self.potential[n] = potential
             # 1/2 v_{n-1/2} M v_{n+1/2} with dt v_{n-1/2} = s - a
-            self.shadow[n] = 0.5 * (ss - sa) / dt2 + self.potential[n]
+            self.shadow[n] = 0.5 * (ss - sa) / dt2 + potential
         else:
             self.potential[n] = self._hertz_potential()
             self.shadow[n] = np.nan
-        return kin
+        return kinetic
 
     def _hertz_potential(self) -> float:
         """``1/2 q . K q`` plus the Hertz correction energy of every contact (J)."""
