@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import GranphonError
+from ..errors import GranphonError, check_int
 
 if TYPE_CHECKING:
     from ase import Atoms
@@ -197,15 +197,7 @@ class LayeredSupercell:
 
 def _check_size(n_layers: int, cross_section: tuple[int, int]) -> tuple[int, int, int]:
     """``n_layers, c1, c2`` as integers, or a GranphonError."""
-    try:
-        n_layers_i = int(n_layers)
-    except (TypeError, ValueError):
-        raise GranphonError(f"n_layers must be a positive integer, got {n_layers!r}") from None
-    if n_layers_i != n_layers or n_layers_i < 4:
-        raise GranphonError(
-            f"n_layers must be an integer >= 4 (a wavelength needs several layers), got "
-            f"{n_layers!r}"
-        )
+    n_layers_i = check_int("n_layers", n_layers, 4)  # a wavelength needs several layers
     try:
         c1, c2 = (int(c) for c in cross_section)
         bad = (c1, c2) != tuple(cross_section) or c1 < 1 or c2 < 1
