@@ -21,6 +21,7 @@ from conftest import A
 import granphon
 from granphon import GranphonError, LinearContact, lammps
 from granphon.crystal import GranularCrystal, contact_blocks
+from granphon.io.lammps.runtime import import_lammps
 from granphon.simulate import find_ridges
 
 HAVE_LAMMPS = lammps.lammps_available()
@@ -195,7 +196,7 @@ def test_writing_to_a_missing_directory_names_the_fix(tmp_path):
 
 def test_existing_run_is_not_overwritten_silently(tmp_path):
     lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
-    with pytest.raises(GranphonError, match="overwrite=True"):
+    with pytest.raises(GranphonError, match="force=True"):
         lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
     lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16, overwrite=True)
 
@@ -203,7 +204,7 @@ def test_existing_run_is_not_overwritten_silently(tmp_path):
 def test_missing_lammps_extra_says_how_to_install(monkeypatch):
     monkeypatch.setitem(sys.modules, "lammps", None)  # import lammps -> ImportError
     with pytest.raises(GranphonError, match=r'pip install "granphon\[lammps\]"'):
-        lammps._import_lammps()
+        import_lammps()
     assert not lammps.lammps_available()
 
 

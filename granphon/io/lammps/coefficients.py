@@ -1,0 +1,170 @@
+"""granphon's linear contact law as LAMMPS ``pair_style granular`` coefficients.
+
+The mapping (derived from LAMMPS's ``granular_model.cpp`` and its hooke /
+linear_history / sds sub-models; paper, eqs. ``eqforce``, ``eqmoment``)::
+
+    granphon                         LAMMPS pair_coeff (pair_style granular)
+    k_n (N/m)                        hooke  k_n  eta_n=0
+    k_s (N/m)                        tangential linear_history  k_t=k_s  x_gamma_t=0  mu
+    g_b (N m/rad)                    rolling sds  k_roll = g_b / R_eff^2  gamma_r=0  mu
+    g_t (N m/rad)                    twisting sds  k_twist = g_t  gamma_tw=0  mu
+    (no dissipation)                 damping velocity   (with eta_n = 0)
+
+with ``R_eff = r_i r_j / (r_i + r_j)`` and ``mu`` = :data:`NO_SLIP_FRICTION`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ...crystal import GranularCrystal
+from ...errors import GranphonError
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+__all__ = ["NO_SLIP_FRICTION", "GranularCoefficients", "granular_coefficients", "lammps_number"]
+
+#: Friction coefficient written for sliding, rolling and twisting: the Coulomb
+#: limits ``mu F_n`` are then many orders of magnitude above any elastic force of a
+#: small-amplitude wave, i.e. the contacts never slide (granphon's law).
+NO_SLIP_FRICTION = 1e8
+
+
+def lammps_number(x: float) -> str:
+    """A float written so that LAMMPS reads back the same double."""
+    return repr(float(x))
+
+
+@dataclass(frozen=True)
+class GranularCoefficients:
+    """``pair_coeff`` of one pair of LAMMPS atom types (granphon's linear law).
+
+    Attributes
+    ----------
+    type_i, type_j : int
+        LAMMPS atom types (1-based), one type per distinct bead diameter.
+    diameter_i, diameter_j : float
+        Bead diameters of the two types, m.
+    k_n : float
+        ``hooke`` normal stiffness = granphon ``k_n`` (N/m): LAMMPS's normal force is
+        ``k_n delta`` with ``delta`` the overlap.
+    k_t : float
+        ``linear_history`` tangential stiffness = granphon ``k_s`` (N/m): LAMMPS
+        accumulates the contact-point slip ``int v_t - (r_i w_i + r_j w_j) x n dt``,
+        which for small motions is granphon's tangential ``delta``.
+    k_roll : float
+        ``sds`` rolling stiffness = ``g_b / R_eff^2`` (N/m): LAMMPS's rolling
+        displacement is ``R_eff (theta_i - theta_j) x n`` and its torque
+        ``R_eff n x F_r``, so the torque is ``k_roll R_eff^2`` per radian.
+    k_twist : float
+        ``sds`` twisting stiffness = granphon ``g_t`` (N m/rad): the twisting torque
+        is ``k_twist n.(theta_i - theta_j)``.
+    friction : float
+        Coulomb coefficient used for sliding, rolling and twisting (no slip).
+    """
+
+    type_i: int
+    type_j: int
+    diameter_i: float
+    diameter_j: float
+    k_n: float
+    k_t: float
+    k_roll: float
+    k_twist: float
+    friction: float = NO_SLIP_FRICTION
+
+    @property
+    def effective_radius(self) -> float:
+        """``R_eff = r_i r_j / (r_i + r_j)`` in m (LAMMPS's ``Reff``)."""
+        r_i, r_j = self.diameter_i / 2, self.diameter_j / 2
+        return r_i * r_j / (r_i + r_j)
+
+    def pair_coeff(self) -> str:
+        """The LAMMPS ``pair_coeff`` line (zero damping, no-slip friction)."""
+        num = lammps_number
+        mu = num(self.friction)
+        line = (
+            f"pair_coeff {self.type_i} {self.type_j} hooke {num(self.k_n)} 0.0 "
+            f"tangential linear_history {num(self.k_t)} 0.0 {mu}"
+        )
+        if self.k_roll > 0:
+            line += f" rolling sds {num(self.k_roll)} 0.0 {mu}"
+        if self.k_twist > 0:
+            line += f" twisting sds {num(self.k_twist)} 0.0 {mu}"
+        return line + " damping velocity"
+
+
+def bead_types(diameter: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """LAMMPS atom types of beads: one type per distinct diameter.
+
+    Parameters
+    ----------
+    diameter : array_like, shape (N,)
+        Bead diameters, m.
+
+    Returns
+    -------
+    types : ndarray of int, shape (N,)
+        1-based type of every bead, in increasing diameter.
+    type_diameter : ndarray, shape (n_types,)
+        Diameter of each type, m.
+    """
+    d = np.asarray(diameter, float)
+    key = np.round(d / d.max(), 12)
+    _, first, types = np.unique(key, return_index=True, return_inverse=True)
+    return types.ravel() + 1, d[first]
+
+
+def check_crystal(crystal: object) -> None:
+    """Raise a :class:`GranphonError` unless ``crystal`` is a granphon crystal."""
+    if not isinstance(crystal, GranularCrystal):
+        raise GranphonError(
+            f"expected a granphon GranularCrystal, got {type(crystal).__name__}: build one "
+            "with granphon.GranularCrystal(atoms, contact)"
+        )
+
+
+def granular_coefficients(crystal: GranularCrystal) -> list[GranularCoefficients]:
+    """The LAMMPS ``pair_coeff`` data of a crystal's contact law, per pair of types.
+
+    One LAMMPS atom type per distinct bead diameter; the stiffnesses come from the
+    crystal's own contact law (``contact.stiffness(r_i, r_j)``), so Hertz-Mindlin
+    linearisations of polydisperse packings map pair by pair.
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+        Any granphon crystal.
+
+    Returns
+    -------
+    list of GranularCoefficients
+        For every type pair ``i <= j``; see :class:`GranularCoefficients` for the
+        mapping ``k_n -> hooke``, ``k_s -> linear_history``,
+        ``g_b -> sds rolling (g_b / R_eff^2)``, ``g_t -> sds twisting``.
+    """
+    check_crystal(crystal)
+    _, type_d = bead_types(crystal.atoms.arrays["diameter"])
+    out = []
+    for ti in range(len(type_d)):
+        for tj in range(ti, len(type_d)):
+            r_i, r_j = type_d[ti] / 2, type_d[tj] / 2
+            k_n, k_s, g_b, g_t = (float(v) for v in crystal.contact.stiffness(r_i, r_j))
+            r_eff = r_i * r_j / (r_i + r_j)
+            out.append(
+                GranularCoefficients(
+                    ti + 1,
+                    tj + 1,
+                    float(type_d[ti]),
+                    float(type_d[tj]),
+                    k_n=k_n,
+                    k_t=k_s,
+                    k_roll=g_b / r_eff**2,
+                    k_twist=g_t,
+                )
+            )
+    return out

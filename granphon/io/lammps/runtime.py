@@ -1,0 +1,132 @@
+"""The optional LAMMPS dependency: finding and importing it, and its MPI environment.
+
+The PyPI ``lammps`` wheel's ``liblammps.so`` and ``lmp`` link ``libmpi.so.12`` of the
+``mpich`` wheel, which lives in the environment's ``lib/`` and is not on the loader's
+path unless ``LD_LIBRARY_PATH`` says so: :func:`import_lammps` preloads it for the
+in-process route, :func:`lammps_env` puts it on ``LD_LIBRARY_PATH`` for the ``lmp``
+binary (docs/lammps.md, "Shared libraries").
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+from types import ModuleType
+
+from ...errors import GranphonError
+
+__all__ = [
+    "INSTALL_HINT",
+    "lammps_available",
+    "import_lammps",
+    "lammps_env",
+    "lammps_binary",
+    "mpi_launcher",
+]
+
+#: How to get the optional LAMMPS dependency.
+INSTALL_HINT = 'pip install "granphon[lammps]"   (or: pip install "lammps[mpi]")'
+
+
+def _mpich_library_dir() -> Path | None:
+    """Directory holding ``libmpi.so`` of the ``mpich`` wheel, if installed."""
+    try:
+        from importlib import metadata
+
+        files = metadata.files("mpich") or []
+    except Exception:  # PackageNotFoundError and broken metadata alike
+        return None
+    for f in files:
+        if "libmpi.so" in str(f):
+            return Path(str(f.locate())).resolve().parent
+    return None
+
+
+def _lammps_package_dir() -> Path:
+    """Directory of the installed ``lammps`` Python package (without importing it)."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("lammps")
+    if spec is None or spec.origin is None:
+        raise GranphonError(f"the LAMMPS extra is not installed: {INSTALL_HINT}")
+    return Path(spec.origin).resolve().parent
+
+
+def import_lammps() -> ModuleType:
+    """Import the ``lammps`` module, preloading the mpich wheel's ``libmpi``.
+
+    Loading ``libmpi`` globally first (ctypes, ``RTLD_GLOBAL``) satisfies
+    ``liblammps.so``'s dependency without touching the environment.
+
+    Raises
+    ------
+    GranphonError
+        The ``lammps`` module is not installed (the message says how to install it).
+    """
+    try:
+        import lammps  # noqa: F401  (the optional extra)
+    except ImportError:
+        raise GranphonError(f"the LAMMPS extra is not installed: {INSTALL_HINT}") from None
+    libdir = _mpich_library_dir()
+    if libdir is not None:
+        import ctypes
+
+        for name in ("libmpi.so.12", "libmpi.so"):
+            path = libdir / name
+            if path.exists():
+                try:
+                    ctypes.CDLL(str(path), mode=ctypes.RTLD_GLOBAL)
+                except OSError:
+                    continue
+                break
+    return lammps
+
+
+def lammps_available() -> bool:
+    """True when the ``lammps`` module imports and has the GRANULAR package."""
+    try:
+        lammps = import_lammps()
+        lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    except Exception:
+        return False
+    try:
+        return bool(lmp.has_package("GRANULAR"))
+    finally:
+        lmp.close()
+
+
+def lammps_env() -> dict[str, str]:
+    """Environment for the ``lmp`` binary: the mpich wheel's lib/ on LD_LIBRARY_PATH."""
+    env = dict(os.environ)
+    libdir = _mpich_library_dir()
+    if libdir is not None:
+        old = env.get("LD_LIBRARY_PATH", "")
+        env["LD_LIBRARY_PATH"] = f"{libdir}:{old}" if old else str(libdir)
+    return env
+
+
+def lammps_binary() -> str:
+    """Path of the LAMMPS executable: the wheel's ``lammps/lmp``, else ``lmp`` on PATH."""
+    try:
+        binary = _lammps_package_dir() / "lmp"
+    except GranphonError:
+        binary = None
+    if binary is not None and binary.exists():
+        return str(binary)
+    found = shutil.which("lmp")
+    if found is None:
+        raise GranphonError(f"no LAMMPS executable 'lmp' found: {INSTALL_HINT}")
+    return found
+
+
+def mpi_launcher(mpirun: str | None, ranks: int) -> str:
+    """The MPI launcher for ``ranks`` ranks: ``mpirun`` if given, else ``mpirun`` or
+    ``mpiexec`` on PATH (e.g. the mpich wheel's)."""
+    launcher = mpirun or shutil.which("mpirun") or shutil.which("mpiexec")
+    if launcher is None:
+        raise GranphonError(
+            f"no MPI launcher (mpirun/mpiexec) on PATH for {ranks} ranks: install "
+            f"{INSTALL_HINT} or pass mpirun='/path/to/mpirun'"
+        )
+    return launcher
