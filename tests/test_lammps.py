@@ -10,8 +10,10 @@ torques with granphon's contact blocks.  The run tests are skipped when the
 
 from __future__ import annotations
 
+import json
 import shutil
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,7 +24,7 @@ import granphon
 from granphon import GranphonError, LinearContact, lammps
 from granphon.crystal import GranularCrystal, contact_blocks
 from granphon.io.lammps.runtime import import_lammps
-from granphon.simulate import find_ridges
+from granphon.simulate import find_ridges, layered_supercell, supercell_omega_max
 
 HAVE_LAMMPS = lammps.lammps_available()
 needs_lammps = pytest.mark.skipif(
@@ -189,6 +191,64 @@ def test_written_run_is_precompressed_fcc_with_the_required_settings(tmp_path):
     assert job.amplitude / 2e5 < 1e-5 * A * 0.1
 
 
+def test_input_script_is_a_pure_function_of_the_job():
+    """No file system: the script follows from the job's fields alone."""
+    (coef,) = lammps.granular_coefficients(paper(True))
+    job = lammps.LammpsJob(
+        directory=Path("/nonexistent/run"),
+        n_beads=64,
+        n_layers=16,
+        layer_spacing=1e-3,
+        timestep=2e-8,
+        sample_every=5,
+        n_samples=64,
+        precompression=1e-5,
+        excitation="wz",
+        amplitude=0.25,
+        axis=2,
+        coefficients=(coef,),
+    )
+    text = lammps.input_script(job, comment="my law")
+    assert text == lammps.input_script(job, comment="my law")
+    lines = text.splitlines()
+    assert lines[0] == "# granphon -> LAMMPS: 64 beads, 16 layers along z"
+    assert lines[1] == "# my law"
+    assert coef.pair_coeff() in lines
+    assert "timestep 2e-08" in lines
+    assert "region kick block INF INF INF INF 0.0 0.001 units box" in lines
+    assert "velocity kick set 0.0 0.0 0.0 sum no units box" in lines
+    assert "set group kick omega 0.0 0.0 0.25" in lines
+    assert "compute layer all chunk/atom bin/1d z 0.0 0.001 units box" in lines
+    assert any(ln.startswith("fix samples all ave/chunk 5 1 5 layer") for ln in lines)
+    assert lines[-1] == f"run {5 * 63}"
+    assert float(next(ln for ln in lines if ln.startswith("neighbor")).split()[1]) == 0.01 * A
+    assert lammps.input_script(job).splitlines()[1].startswith("# written by")
+
+
+def test_job_round_trips_through_its_metadata(tmp_path):
+    crystal = paper(True)
+    job = lammps.write_lammps(crystal, tmp_path, n_layers=8, n_samples=16, excitation="R")
+    assert lammps.read_job(tmp_path) == job
+    assert lammps.read_job(tmp_path).coefficients == job.coefficients
+    meta = json.loads((tmp_path / "granphon-lammps.json").read_text())
+    assert meta["excitation"] == "wx" and meta["axis"] == 0
+    # one omega_max: the simulation's exact maximum of the same layered supercell
+    sc = layered_supercell(crystal, 8, (2, 2))
+    assert meta["omega_max"] == supercell_omega_max(sc)
+    assert job.timestep == pytest.approx(2 * np.pi / meta["omega_max"] / 40, rel=1e-15)
+    assert job.input_file.read_text() == lammps.input_script(
+        job, f"cross section 2x2, {crystal.contact!r}"
+    )
+    # the command that runs it, on one rank and through an MPI launcher
+    assert job.command() == ["lmp", "-in", "in.granphon", *job.lammps_arguments()]
+    assert job.command(4, lmp="/x/lmp", mpirun="/x/mpirun")[:4] == [
+        "/x/mpirun",
+        "-np",
+        "4",
+        "/x/lmp",
+    ]
+
+
 def test_writing_to_a_missing_directory_names_the_fix(tmp_path):
     with pytest.raises(GranphonError, match="does not exist.*mkdir"):
         lammps.write_lammps(paper(False), tmp_path / "nope", n_layers=8)
@@ -198,6 +258,7 @@ def test_existing_run_is_not_overwritten_silently(tmp_path):
     lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
     with pytest.raises(GranphonError, match="force=True"):
         lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
+    lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16, force=True)
     lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16, overwrite=True)
 
 
@@ -216,12 +277,46 @@ def test_missing_lammps_extra_says_how_to_install(monkeypatch):
         ({"timestep": 1e-5}, "too large"),
         ({"n_layers": 7}, "multiple of 2"),
         ({"precompression": 0.0}, "precompression"),
+        ({"precompression": 0.05}, r"precompression must be in \(0, 1e-2\)"),
+        ({"n_samples": 4}, "n_samples"),
+        ({"sample_every": 2.5}, "sample_every"),
+        ({"amplitude": -1.0}, "amplitude"),
     ],
 )
 def test_bad_run_parameters_raise_granphon_errors(tmp_path, kwargs, match):
     args = {"n_layers": 8, "n_samples": 16, **kwargs}
     with pytest.raises(GranphonError, match=match):
         lammps.write_lammps(paper(False), tmp_path, **args)
+
+
+def test_metadata_of_earlier_versions_still_reads(tmp_path):
+    old = {  # granphon.lammps before the io/lammps package: axis by name, no coefficients
+        "n_beads": 32,
+        "n_layers": 8,
+        "layer_spacing": 1e-3,
+        "timestep": 1e-8,
+        "sample_every": 10,
+        "n_samples": 16,
+        "precompression": 1e-5,
+        "axis": "z",
+        "excitation": "vy",
+        "amplitude": 1e-4,
+        "omega_max": 1e6,
+        "units": "SI: m, s, m/s, rad/s",
+    }
+    (tmp_path / "granphon-lammps.json").write_text(json.dumps(old))
+    job = lammps.read_job(tmp_path)
+    assert (job.axis, job.n_layers, job.sample_dt, job.coefficients) == (2, 8, 1e-7, ())
+
+
+def test_bad_run_arguments_raise_before_running(tmp_path):
+    job = lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
+    with pytest.raises(GranphonError, match="ranks must be an integer >= 1"):
+        lammps.run_lammps(job, ranks=0)
+    with pytest.raises(GranphonError, match="in-process run uses one rank"):
+        lammps.run_lammps(tmp_path, ranks=2, in_process=True)
+    with pytest.raises(GranphonError, match="expected a granphon GranularCrystal"):
+        lammps.write_lammps("fcc", tmp_path, force=True)
 
 
 def test_beads_that_only_nearly_touch_are_refused(tmp_path):
@@ -288,6 +383,7 @@ def branches(crystal, job, k):
 def test_lammps_ridges_lie_on_granphon_branches(name, tmp_path_factory):
     crystal, job, samples = lammps_run(name, tmp_path_factory)
     assert samples.neighbor_builds == 0  # contacts never change: a linear run
+    assert 0 < samples.loop_time < samples.elapsed
     assert samples.velocity.shape == (512, 64, 3)
     k, omega, mag = samples.dispersion_map(job.excitation)
     ridges = find_ridges(k, omega, mag)
