@@ -23,6 +23,7 @@ from conftest import A
 import granphon
 from granphon import GranphonError, LinearContact, lammps
 from granphon.crystal import GranularCrystal, contact_blocks
+from granphon.io.lammps import job as lammps_job
 from granphon.io.lammps.runtime import import_lammps
 from granphon.simulate import find_ridges, layered_supercell, supercell_omega_max
 
@@ -287,6 +288,42 @@ def test_bad_run_parameters_raise_granphon_errors(tmp_path, kwargs, match):
     args = {"n_layers": 8, "n_samples": 16, **kwargs}
     with pytest.raises(GranphonError, match=match):
         lammps.write_lammps(paper(False), tmp_path, **args)
+
+
+@pytest.mark.parametrize(
+    "axis, names",
+    [
+        ("x", {"L": "vx", "T": "vy", "T2": "vz", "R": "wx", "RT": "wz"}),
+        # the paper's supercell along z: t1 = y, t2 = -x (a kick along -x is along x)
+        ("z", {"L": "vz", "T": "vy", "T2": "vx", "R": "wz", "RT": "wx"}),
+    ],
+)
+def test_excitation_names_are_the_simulations_in_the_supercell_frame(tmp_path, axis, names):
+    sc = layered_supercell(paper(False), 8, (2, 2), direction=np.eye(3)["xyz".index(axis)])
+    frame = np.array([sc.direction, *sc.transverse])
+    for name, comp in names.items():
+        assert lammps_job.resolve_component(name, frame) == comp
+        assert lammps_job.resolve_component(name.lower(), frame) == comp
+    for comp in lammps.COMPONENTS:  # Cartesian components are taken as they are
+        assert lammps_job.resolve_component(comp, frame) == comp
+    job = lammps.write_lammps(
+        paper(False), tmp_path, n_layers=8, n_samples=16, direction=axis, excitation="T2"
+    )
+    assert job.excitation == names["T2"]
+    np.testing.assert_array_equal(job.frame, frame)
+    assert lammps.read_job(tmp_path) == job
+    data = np.arange(16 * 8 * 3.0).reshape(16, 8, 3)
+    samples = lammps.LayerSamples(np.arange(16.0), data, -data, 1e-3, 1e-6, frame=job.frame)
+    for name, comp in names.items():
+        i = lammps.COMPONENTS.index(comp)
+        want = data[:, :, i] if i < 3 else -data[:, :, i - 3]
+        np.testing.assert_array_equal(samples.component(name), want)
+
+
+def test_kicks_off_the_box_axes_name_the_component():
+    frame = np.array([[1.0, 0, 0], [0, 1, 1] / np.sqrt(2), [0, -1, 1] / np.sqrt(2)])
+    with pytest.raises(GranphonError, match="not along a box axis.*vx"):
+        lammps_job.resolve_component("T", frame)
 
 
 def test_metadata_of_earlier_versions_still_reads(tmp_path):

@@ -13,13 +13,13 @@ import dataclasses
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ...crystal import GranularCrystal
 from ...errors import GranphonError, check_int, check_positive
-from ...simulate import supercell_omega_max
+from ...simulate import EXCITATIONS, resolve_excitation, supercell_omega_max
 from .. import check_output_path
 from .box import LammpsBox, lammps_box, resolve_axis, write_data_file
 from .coefficients import (
@@ -28,6 +28,9 @@ from .coefficients import (
     granular_coefficients,
     lammps_number,
 )
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "DEFAULT_PRECOMPRESSION",
@@ -50,21 +53,51 @@ DATA = "data.granphon"
 SAMPLES = "samples.granphon"
 LOG = "log.granphon"
 
-#: Per-layer values written by the run, in the order of the samples file.
+#: Per-layer values written by the run, in the order of the samples file: the
+#: Cartesian velocity (m/s) and angular velocity (rad/s) components.
 COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
-_ALIASES = {"L": "vx", "T": "vy", "T2": "vz", "R": "wx", "RT": "wz"}
+
+#: The frame ``(l, t1, t2)`` of propagation along x, the default of :func:`resolve_component`.
+_ALONG_X = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
 
-def resolve_component(name: str) -> str:
-    """The LAMMPS component (one of :data:`COMPONENTS`) of a name or alias."""
-    comp = _ALIASES.get(name, name)
-    if comp not in COMPONENTS:
+def resolve_component(name: str, frame: ArrayLike = _ALONG_X) -> str:
+    """The LAMMPS component (one of :data:`COMPONENTS`) a kick or signal name means.
+
+    Parameters
+    ----------
+    name : str
+        A component ``vx vy vz wx wy wz``, or a name of the simulation's vocabulary
+        :data:`granphon.simulate.EXCITATIONS` (``L T T2 R RT``, case-insensitive).
+    frame : array_like, shape (3, 3)
+        Unit rows ``l, t1, t2``: the propagation axis and the supercell's transverse
+        axes (:attr:`LammpsJob.frame`); default propagation along x (``L`` = vx,
+        ``T`` = vy, ``T2`` = vz, ``R`` = wx, ``RT`` = wz).  A name resolves to the box
+        axis its kick lies along, up to sign (a flipped kick has the same spectrum).
+
+    Raises
+    ------
+    GranphonError
+        An unknown name, or a kick that does not lie along a box axis.
+    """
+    if name in COMPONENTS:
+        return name
+    try:
+        exc = resolve_excitation(name)
+    except GranphonError:
         raise GranphonError(
-            f"unknown excitation {name!r}: choose one of {', '.join(COMPONENTS)} "
-            f"(velocity or angular velocity component of layer 0) or an alias "
-            f"{', '.join(f'{k}={v}' for k, v in _ALIASES.items())}"
+            f"unknown excitation {name!r}: choose one of {', '.join(COMPONENTS)} (velocity or "
+            f"angular velocity component of layer 0) or one of {', '.join(EXCITATIONS)} "
+            "(granphon.simulate.EXCITATIONS, in the frame of the propagation axis)"
+        ) from None
+    kick = exc.vector(frame)
+    i = int(np.argmax(np.abs(kick)))
+    if abs(abs(kick[i]) - 1.0) > 1e-9:
+        raise GranphonError(
+            f"excitation {exc.name!r} ({exc.meaning}) lies along {np.round(kick, 6).tolist()} "
+            f"in this box, not along a box axis: name the component ({', '.join(COMPONENTS)})"
         )
-    return comp
+    return COMPONENTS[i]
 
 
 @dataclass(frozen=True)
@@ -95,6 +128,10 @@ class LammpsJob:
         Propagation axis (0, 1, 2 for x, y, z), normal to the layers.
     coefficients : tuple of GranularCoefficients
         The ``pair_coeff`` data written (see :func:`granular_coefficients`).
+    transverse : tuple of two 3-tuples
+        The supercell's transverse axes ``t1``, ``t2``
+        (:attr:`~granphon.simulate.LayeredSupercell.transverse`): with the axis, the
+        frame in which the names ``L T T2 R RT`` are resolved (:attr:`frame`).
     """
 
     directory: Path
@@ -109,6 +146,12 @@ class LammpsJob:
     amplitude: float
     axis: int = 0
     coefficients: tuple = field(default=(), repr=False)
+    transverse: tuple = _ALONG_X[1:]
+
+    @property
+    def frame(self) -> np.ndarray:
+        """Rows ``l, t1, t2`` (3, 3): the propagation axis and the transverse axes."""
+        return np.array([np.eye(3)[self.axis], *self.transverse])
 
     @property
     def sample_dt(self) -> float:
@@ -220,6 +263,8 @@ def read_job(directory: str | Path) -> LammpsJob:
     if isinstance(kw.get("axis"), str):  # files of granphon <= 0.x wrote "x", "y", "z"
         kw["axis"] = "xyz".index(kw["axis"])
     kw["coefficients"] = tuple(GranularCoefficients(**c) for c in kw.get("coefficients", ()))
+    if "transverse" in kw:
+        kw["transverse"] = tuple(tuple(float(x) for x in t) for t in kw["transverse"])
     return LammpsJob(directory=directory, **kw)
 
 
@@ -321,8 +366,11 @@ def write_lammps(
     direction : {"x", "y", "z"} or array_like, shape (3,)
         Propagation axis, normal to the layers (a positive Cartesian axis).
     excitation : str
-        ``vx vy vz`` (m/s) or ``wx wy wz`` (rad/s) of layer 0; aliases ``L`` (vx),
-        ``T`` (vy), ``T2`` (vz), ``R`` (wx), ``RT`` (wz).
+        ``vx vy vz`` (m/s) or ``wx wy wz`` (rad/s) of layer 0, or a name of the
+        simulation's :data:`~granphon.simulate.EXCITATIONS` (``L T T2 R RT``) in the
+        supercell's frame (:func:`resolve_component`; along x: ``L`` = vx, ``T`` = vy,
+        ``T2`` = vz, ``R`` = wx, ``RT`` = wz).  Only the (angular) velocity is set: an
+        ``R`` kick gets no initial rotation angle, unlike the simulation's.
     amplitude : float, optional
         Kick size in m/s (rad/s for rotations); default such that displacements stay
         about ``1e-2`` of the static overlap (positions are rounded to ~1e-16 of the
@@ -341,12 +389,13 @@ def write_lammps(
     """
     check_crystal(crystal)
     directory = _check_outputs(directory, force or overwrite)
-    component = resolve_component(excitation)
     axis = resolve_axis(direction)
     n_samples, sample_every, precompression = _check_sampling(
         n_samples, sample_every, precompression
     )
     box = lammps_box(crystal, n_layers, cross_section, axis, precompression)
+    transverse = tuple(tuple(float(x) for x in t) for t in box.supercell.transverse)
+    component = resolve_component(excitation, np.array([np.eye(3)[axis], *transverse]))
     omega_max = supercell_omega_max(box.supercell)
     job = LammpsJob(
         directory=directory,
@@ -361,6 +410,7 @@ def write_lammps(
         excitation=component,
         amplitude=_kick_amplitude(amplitude, component, box, precompression, omega_max),
         coefficients=tuple(granular_coefficients(crystal)),
+        transverse=transverse,
     )
     write_data_file(directory / DATA, box)
     c1, c2 = box.supercell.cross_section

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -40,6 +40,9 @@ class LayerSamples:
     loop_time : float
         LAMMPS's own time of the ``run`` loop (the log's "Loop time"), s; NaN if
         unknown.  Unlike ``elapsed`` it leaves out start-up and reading the data file.
+    frame : ndarray (3, 3)
+        Rows ``l, t1, t2`` in which :meth:`component` resolves the names ``L T T2 R
+        RT`` (:attr:`LammpsJob.frame`; default propagation along x).
     """
 
     time: np.ndarray
@@ -51,6 +54,7 @@ class LayerSamples:
     neighbor_builds: int = -1
     ranks: int = 1
     loop_time: float = float("nan")
+    frame: np.ndarray = field(default_factory=lambda: np.eye(3))
 
     @property
     def n_layers(self) -> int:
@@ -59,8 +63,9 @@ class LayerSamples:
 
     def component(self, name: str) -> np.ndarray:
         """Samples of one component, shape (n_samples, n_layers): ``vx vy vz`` (m/s),
-        ``wx wy wz`` (rad/s) or an alias ``L T T2 R RT``."""
-        i = COMPONENTS.index(resolve_component(name))
+        ``wx wy wz`` (rad/s) or a name ``L T T2 R RT`` of the simulation's vocabulary
+        in :attr:`frame` (:func:`~granphon.io.lammps.job.resolve_component`)."""
+        i = COMPONENTS.index(resolve_component(name, self.frame))
         return self.velocity[:, :, i] if i < 3 else self.angular_velocity[:, :, i - 3]
 
     def dispersion_map(self, component: str = "vy") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -133,4 +138,5 @@ def read_layer_samples(directory: str | Path) -> LayerSamples:
         sample_dt=job.sample_dt,
         neighbor_builds=builds,
         loop_time=loop,
+        frame=job.frame,
     )
