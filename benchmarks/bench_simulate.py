@@ -9,7 +9,8 @@ Runs, in the same process and on the same supercell and time step:
 2. a plain velocity-Verlet loop on the assembled scipy.sparse CSR stiffness matrix
    (``a = -(K @ q) / M`` every step, half kicks, one matrix-vector product per step),
    recording the same layer averages;
-3. LAMMPS, when ``import lammps`` works (skipped with a message otherwise).
+3. LAMMPS through :mod:`granphon.lammps` (``write_lammps``/``run_lammps``), when the
+   ``granphon[lammps]`` extra works (skipped with a message otherwise).
 
 Prints wall times, bead-steps per second, the speed ratio, and the largest
 difference between the two final states (the two integrators are the same scheme,
@@ -79,113 +80,60 @@ def sparse_verlet(sc, q0, v0, dt, substeps, n_samples):
     return q.reshape(-1, 6), v.reshape(-1, 6), rec, elapsed, cpu, K.nnz
 
 
-def _load_lammps():
-    """Import LAMMPS; if its library misses libmpi on the loader path (a pip install next
-    to a Python whose lib/ holds libmpi), preload that libmpi and retry."""
-    import ctypes
-    import glob
-    import os
-    import sys
+def lammps_run(res, excitation):
+    """The same supercell, step and sampling in LAMMPS, through granphon's one LAMMPS code
+    path (:mod:`granphon.lammps`): ``write_lammps`` (``pair_style granular`` with the
+    crystal's contact law, the packing pre-compressed by 1e-5 so that every contact stays
+    closed, ``fix nve/sphere``: velocity Verlet for translations and rotations) and
+    ``run_lammps`` (in-process, one rank).  LAMMPS kicks layer 0 where granphon kicks
+    layer 1; the lattice translation by one layer maps one run onto the other, so LAMMPS's
+    layer ``l - 1`` is held against granphon's layer ``l``, both per unit kick (the runs
+    are linear).  Velocity kicks only (granphon's "R" also sets a rotation angle).
 
-    try:
-        import lammps
-
-        return lammps, lammps.lammps(cmdargs=["-log", "none", "-screen", "none"]), ""
-    except OSError as first:
-        for path in sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmpi.so*"))):
-            try:
-                ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
-                import lammps
-
-                lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
-                return lammps, lmp, f" (libmpi preloaded from {path}; {first})"
-            except OSError:
-                continue
-        raise
-
-
-def lammps_run(sc, q0, v0, dt, steps, overlap=1e-8):
-    """The same packing, kick and step in LAMMPS: ``pair_style gran/hooke/history`` with
-    k_n, k_t = k_s, no damping, friction coefficient 1e4 (never slides), ``fix
-    nve/sphere`` (velocity Verlet for translations and rotations).  Diameters are grown by
-    ``overlap`` (m) so that every contact is pre-compressed and stays closed: Hooke's
-    normal force is then linear around the static state, as in granphon's linear model.
-    Frictional case only (LAMMPS's hooke has no rolling/twisting springs).
-
-    Returns (wall time of the run in s, final velocities (N, 6), note) or raises."""
-    import os
+    Returns (LAMMPS's loop time in s, relative difference of the layer velocities and of
+    the layer angular velocities) or raises."""
     import tempfile
 
-    _, lmp, note = _load_lammps()
-    cr = sc.crystal
-    c = cr.contact
-    if c.g_b or c.g_t:
-        raise RuntimeError("gran/hooke/history has no rolling/twisting springs")
-    if np.any(q0):
-        raise RuntimeError("only velocity kicks are set up for LAMMPS")
-    box = np.abs(np.diag(sc.cell[np.argmax(np.abs(sc.cell), axis=0)]))
-    if not np.allclose(np.abs(sc.cell).sum(axis=0), box):
-        raise RuntimeError("LAMMPS comparison needs an orthogonal box")
-    pos = np.mod(sc.positions, box)
-    d = cr.diameter[sc.basis] + overlap
-    rho = cr.atoms.arrays["density"][sc.basis]
-    fd, path = tempfile.mkstemp(suffix=".data")
-    with os.fdopen(fd, "w") as f:
-        f.write(f"granphon supercell\n\n{sc.n_beads} atoms\n1 atom types\n\n")
-        for lo, name in zip(box.tolist(), "xyz", strict=True):
-            f.write(f"0 {lo!r} {name}lo {name}hi\n")
-        f.write("\nAtoms # sphere\n\n")
-        for i, (x, di, ri) in enumerate(zip(pos.tolist(), d.tolist(), rho.tolist(), strict=True)):
-            f.write(f"{i + 1} 1 {di!r} {ri!r} {x[0]!r} {x[1]!r} {x[2]!r}\n")
-        f.write("\nVelocities\n\n")
-        for i, v in enumerate(v0.tolist()):
-            f.write(f"{i + 1} " + " ".join(repr(x) for x in v) + "\n")
-    try:
-        for line in [
-            "units si",
-            "atom_style sphere",
-            "atom_modify map array sort 0 0.0",
-            "boundary p p p",
-            "comm_modify vel yes",
-            f"read_data {path}",
-            f"pair_style gran/hooke/history {c.k_n!r} {c.k_s!r} 0.0 0.0 1.0e4 0",
-            "pair_coeff * *",
-            f"neighbor {0.05 * float(cr.diameter.min())!r} bin",
-            "neigh_modify delay 0 every 1000 check yes",
-            f"timestep {dt!r}",
-            "fix 1 all nve/sphere",
-            "thermo 0",
-            "run 0",
-        ]:
-            lmp.command(line)
-        t0 = time.perf_counter()
-        lmp.command(f"run {steps}")
-        elapsed = time.perf_counter() - t0
-        n = lmp.extract_global("nlocal")
-        order = np.argsort(lmp.numpy.extract_atom("id")[:n])
-        v = np.concatenate(
-            [lmp.numpy.extract_atom("v")[:n][order], lmp.numpy.extract_atom("omega")[:n][order]],
-            axis=1,
+    from granphon import lammps
+
+    if excitation.upper() not in ("L", "T"):
+        raise RuntimeError(f"only velocity kicks (L, T) compare with LAMMPS, not {excitation!r}")
+    sc = res.supercell
+    with tempfile.TemporaryDirectory() as tmp:
+        job = lammps.write_lammps(
+            sc.crystal,
+            tmp,
+            n_layers=sc.n_layers,
+            cross_section=sc.cross_section,
+            n_samples=res.n_samples,
+            sample_every=res.substeps,
+            timestep=res.dt,
+            excitation=excitation,
         )
-    finally:
-        lmp.close()
-        os.unlink(path)
-    return elapsed, v, note
+        samples = lammps.run_lammps(job)
+    ours_amplitude = np.abs(res.velocity[0]).max()
+    diffs = []
+    for theirs, ours in (
+        (samples.velocity, res.velocity),
+        (samples.angular_velocity, res.angular_velocity),
+    ):
+        theirs = np.roll(theirs, 1, axis=1) / job.amplitude
+        ours = ours / ours_amplitude
+        diffs.append(np.abs(theirs - ours).max() / np.abs(ours).max())
+    return samples.loop_time, diffs[0], diffs[1]
 
 
-def try_lammps(sc, q0, v0, dt, steps, bead_steps, ours, granphon_time):
+def try_lammps(res, excitation, bead_steps):
     try:
-        elapsed, v, note = lammps_run(sc, q0, v0, dt, steps)
+        elapsed, dv, dw = lammps_run(res, excitation)
     except Exception as exc:  # ImportError, a library failing to load, an unsupported case
         return f"LAMMPS    : skipped ({type(exc).__name__}: {exc})"
-    dv = np.abs(v[:, :3] - ours[:, :3]).max() / np.abs(ours[:, :3]).max()
-    dw = np.abs(v[:, 3:] - ours[:, 3:]).max() / np.abs(ours[:, 3:]).max()
     return (
-        f"LAMMPS    : gran/hooke/history + nve/sphere, 1 rank{note}: {elapsed:7.2f} s wall "
-        f"({bead_steps / elapsed:.3g} bead-steps/s); granphon is "
-        f"{elapsed / granphon_time:.2f}x faster; final velocities differ by {dv:.1e}, "
-        f"angular velocities by {dw:.1e} (relative; LAMMPS's contacts are pre-compressed "
-        "Hooke springs)"
+        f"LAMMPS    : granphon.lammps (pair_style granular + nve/sphere), 1 rank: "
+        f"{elapsed:7.2f} s wall ({bead_steps / elapsed:.3g} bead-steps/s); granphon is "
+        f"{elapsed / res.elapsed:.2f}x faster; layer velocities differ by {dv:.1e}, "
+        f"angular velocities by {dw:.1e} (relative, per unit kick; LAMMPS's packing is "
+        "pre-compressed by 1e-5)"
     )
 
 
@@ -302,7 +250,7 @@ def main(argv=None):
         f"total energy {res.energy.drift('total'):.1e} (bound (omega_max dt)^2/4 = "
         f"{(res.omega_max * res.dt) ** 2 / 4:.1e})"
     )
-    print(try_lammps(sc, q0, v0, res.dt, steps, bead_steps, res.final_velocity, res.elapsed))
+    print(try_lammps(res, args.excitation, bead_steps))
     if args.agreement:
         ridge_agreement(args.layers, tuple(args.cross_section), args.samples)
 
