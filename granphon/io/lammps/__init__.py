@@ -13,6 +13,8 @@ granphon's own simulation (:func:`granphon.simulate.dispersion_map`).
   package and its MPI (:func:`lammps_available`, :data:`INSTALL_HINT`);
 * :mod:`~granphon.io.lammps.coefficients`: the contact law as ``pair_coeff`` lines
   (:class:`GranularCoefficients`, :func:`granular_coefficients`);
+* :mod:`~granphon.io.lammps.components`: the sampled components ``vx .. wz`` and the
+  simulation's kick names ``L T T2 R RT`` resolved to them;
 * :mod:`~granphon.io.lammps.box`: the pre-compressed orthogonal box and its data file;
 * :mod:`~granphon.io.lammps.job`: :class:`LammpsJob`, the pure :func:`input_script`,
   :func:`write_lammps`;
@@ -23,28 +25,18 @@ granphon's own simulation (:func:`granphon.simulate.dispersion_map`).
 extra with ``pip install "granphon[lammps]"`` (the PyPI ``lammps`` wheel with the
 GRANULAR package, plus ``mpich``).  See docs/lammps.md.
 
-The contact-law mapping (derived from LAMMPS's ``granular_model.cpp`` and its
-hooke / linear_history / sds sub-models, checked by re-implementing their kinematics
-against :func:`granphon.crystal.contact_blocks` and by LAMMPS 2025-07-22 runs whose
-ridges lie on granphon's branches; tests/test_lammps.py, docs/lammps.md)::
-
-    granphon                         LAMMPS pair_coeff (pair_style granular)
-    k_n (N/m)                        hooke  k_n  eta_n=0
-    k_s (N/m)                        tangential linear_history  k_t=k_s  x_gamma_t=0  mu
-    g_b (N m/rad)                    rolling sds  k_roll = g_b / R_eff^2  gamma_r=0  mu
-    g_t (N m/rad)                    twisting sds  k_twist = g_t  gamma_tw=0  mu
-    (no dissipation)                 damping velocity   (with eta_n = 0)
-
-with ``R_eff = r_i r_j / (r_i + r_j)`` (``a/4`` for equal beads of diameter ``a``,
-so ``k_roll = 16 g_b / a^2``) and ``mu`` a friction coefficient so large that no
-contact ever slides, rolls or twists plastically.
+The contact law maps onto ``pair_style granular`` (hooke, linear_history, sds rolling
+and twisting; table in :mod:`~granphon.io.lammps.coefficients`), checked by
+re-implementing the sub-models' kinematics against
+:func:`granphon.crystal.contact_blocks` and by LAMMPS 2025-07-22 runs whose ridges lie
+on granphon's branches (tests/test_lammps.py, docs/lammps.md).
 """
 
 from __future__ import annotations
 
 from .coefficients import NO_SLIP_FRICTION, GranularCoefficients, granular_coefficients
+from .components import COMPONENTS
 from .job import (
-    COMPONENTS,
     DEFAULT_PRECOMPRESSION,
     LammpsJob,
     input_script,

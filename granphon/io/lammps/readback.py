@@ -9,7 +9,8 @@ import numpy as np
 
 from ...errors import GranphonError
 from ...simulate import dispersion_map
-from .job import COMPONENTS, INPUT, LOG, SAMPLES, read_job, resolve_component
+from .components import COMPONENTS, resolve_component
+from .job import INPUT, LOG, SAMPLES, read_job
 
 __all__ = ["LayerSamples", "read_layer_samples"]
 
