@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,6 +19,9 @@ from ...crystal import GranularCrystal
 from ...errors import GranphonError
 from ...simulate import LayeredSupercell, layered_supercell
 from .coefficients import bead_types, lammps_number
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["LammpsBox", "resolve_axis", "lammps_box", "write_data_file"]
 
@@ -51,7 +55,7 @@ class LammpsBox:
     layer_spacing: float
 
 
-def resolve_axis(direction: str | object) -> int:
+def resolve_axis(direction: str | ArrayLike) -> int:
     """Index 0, 1, 2 of a propagation direction along x, y or z.
 
     Parameters

@@ -13,7 +13,7 @@ import dataclasses
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,6 +29,9 @@ from .coefficients import (
     lammps_number,
 )
 from .components import ALONG_X, COMPONENTS, resolve_component
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "DEFAULT_PRECOMPRESSION",
@@ -49,6 +52,11 @@ INPUT = "in.granphon"
 DATA = "data.granphon"
 SAMPLES = "samples.granphon"
 LOG = "log.granphon"
+
+
+def _frame(axis: int, transverse: tuple) -> np.ndarray:
+    """Rows ``l, t1, t2`` (3, 3) of propagation along box axis ``axis``."""
+    return np.array([np.eye(3)[axis], *transverse])
 
 
 @dataclass(frozen=True)
@@ -96,13 +104,13 @@ class LammpsJob:
     excitation: str
     amplitude: float
     axis: int = 0
-    coefficients: tuple = field(default=(), repr=False)
-    transverse: tuple = ALONG_X[1:]
+    coefficients: tuple[GranularCoefficients, ...] = field(default=(), repr=False)
+    transverse: tuple[tuple[float, float, float], ...] = ALONG_X[1:]
 
     @property
     def frame(self) -> np.ndarray:
         """Rows ``l, t1, t2`` (3, 3): the propagation axis and the transverse axes."""
-        return np.array([np.eye(3)[self.axis], *self.transverse])
+        return _frame(self.axis, self.transverse)
 
     @property
     def sample_dt(self) -> float:
@@ -211,7 +219,7 @@ def read_job(directory: str | Path) -> LammpsJob:
     meta = json.loads(meta_path.read_text())
     names = {f.name for f in dataclasses.fields(LammpsJob)} - {"directory"}
     kw = {k: v for k, v in meta.items() if k in names}
-    if isinstance(kw.get("axis"), str):  # files of granphon <= 0.x wrote "x", "y", "z"
+    if isinstance(kw.get("axis"), str):  # files of granphon.lammps gave it by name
         kw["axis"] = "xyz".index(kw["axis"])
     kw["coefficients"] = tuple(GranularCoefficients(**c) for c in kw.get("coefficients", ()))
     if "transverse" in kw:
@@ -278,7 +286,7 @@ def write_lammps(
     n_samples: int = 512,
     sample_every: int = 10,
     timestep: float | None = None,
-    direction: str | object = "x",
+    direction: str | ArrayLike = "x",
     excitation: str = "vy",
     amplitude: float | None = None,
     precompression: float = DEFAULT_PRECOMPRESSION,
@@ -346,7 +354,7 @@ def write_lammps(
     )
     box = lammps_box(crystal, n_layers, cross_section, axis, precompression)
     transverse = tuple(tuple(float(x) for x in t) for t in box.supercell.transverse)
-    component = resolve_component(excitation, np.array([np.eye(3)[axis], *transverse]))
+    component = resolve_component(excitation, _frame(axis, transverse))
     omega_max = supercell_omega_max(box.supercell)
     job = LammpsJob(
         directory=directory,
