@@ -3,9 +3,13 @@
 * :mod:`granphon.io.phonopy`: a :class:`phonopy.Phonopy` holding a granular crystal
   (each bead as two pseudo-atoms), and phonopy's ``band.yaml`` written directly
   from a granphon band structure;
-* :mod:`granphon.io.ase`: packings through extended XYZ with their per-bead arrays.
+* :mod:`granphon.io.ase`: packings through extended XYZ with their per-bead arrays;
+* :mod:`granphon.io.lammps`: LAMMPS runs of a crystal (``pair_style granular``), run
+  in-process or with ``mpirun``, and their per-layer samples read back (also importable
+  as ``granphon.lammps``).
 
-The submodules import phonopy and ASE lazily, so ``import granphon.io`` is cheap.
+The submodules import phonopy, ASE and LAMMPS lazily, so ``import granphon.io`` is
+cheap.
 Writers never overwrite an existing file unless ``force=True``, and refuse a
 directory that does not exist (:func:`check_output_path`).
 """
