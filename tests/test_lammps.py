@@ -1,5 +1,5 @@
-"""LAMMPS interface: the contact-law mapping, the written run, and LAMMPS's spectra
-on granphon's branches.
+"""LAMMPS interface: the contact-law mapping, the optional dependency, and LAMMPS's spectra
+on granphon's branches (writing a run without LAMMPS: tests/test_lammps_job.py).
 
 The mapping tests need no LAMMPS: they re-implement the small-motion kinematics of
 LAMMPS's ``pair_style granular`` sub-models (hooke, linear_history, sds rolling, sds
@@ -21,6 +21,7 @@ from conftest import A
 import granphon
 from granphon import GranphonError, LinearContact, lammps
 from granphon.crystal import GranularCrystal, contact_blocks
+from granphon.io.lammps.runtime import import_lammps
 from granphon.simulate import find_ridges
 
 HAVE_LAMMPS = lammps.lammps_available()
@@ -140,100 +141,11 @@ def test_polydisperse_pairs_get_their_own_effective_radius():
     assert coeffs[1, 1].k_roll == pytest.approx(0.07 / (r1 / 2) ** 2, rel=1e-14)
 
 
-def test_written_run_is_precompressed_fcc_with_the_required_settings(tmp_path):
-    crystal = paper(True)
-    job = lammps.write_lammps(
-        crystal, tmp_path, n_layers=16, cross_section=(2, 2), n_samples=64, sample_every=5
-    )
-    text = job.input_file.read_text()
-    lines = [ln.strip() for ln in text.splitlines()]
-    for required in (
-        "units si",
-        "atom_style sphere",
-        "comm_modify vel yes",
-        "pair_style granular",
-        "fix integrate all nve/sphere",
-    ):
-        assert required in lines
-    assert any(ln.startswith("velocity kick set") and ln.endswith("units box") for ln in lines)
-    skin = float(next(ln for ln in lines if ln.startswith("neighbor")).split()[1])
-    assert skin == pytest.approx(0.01 * A)  # not LAMMPS's SI default of 1 mm
-    assert f"run {5 * 63}" in lines
-    # the data file: 16 layers x 2 x 2 beads, every nearest pair overlapping by 1e-5 a
-    data = (tmp_path / "data.granphon").read_text().splitlines()
-    start = data.index("Atoms # sphere") + 2
-    table = np.loadtxt(data[start:])
-    assert table.shape == (64, 7)
-    box = np.array([float(data[i].split()[1]) for i in (5, 6, 7)])
-    np.testing.assert_allclose(box, np.array([8 * np.sqrt(2), 2, 2]) * A * (1 - 1e-5), rtol=1e-13)
-    pos = table[:, 4:]
-    diff = pos[:, None] - pos[None]
-    diff -= box * np.round(diff / box)
-    dist = np.linalg.norm(diff, axis=-1)
-    np.fill_diagonal(dist, np.inf)
-    near = dist < 1.01 * A
-    overlap = 1 - dist[near] / A
-    np.testing.assert_allclose(overlap, 1e-5, rtol=1e-6)
-    # 12 contacts per bead; in the 2 x 2 cross section the in-plane partners at +-a y
-    # are one bead (and those at +-a z), so 4 + 4 + 2 = 10 distinct partners
-    assert np.all(near.sum(1) == 10)
-    assert np.all(dist[~near] > 1.3 * A)
-    # layer l at x = (l + 1/2) * spacing, in the middle of its bin
-    spacing = A / np.sqrt(2) * (1 - 1e-5)
-    assert job.layer_spacing == pytest.approx(spacing, rel=1e-14)
-    frac = pos[:, 0] / spacing - 0.5
-    np.testing.assert_allclose(frac, np.round(frac), atol=1e-9)
-    assert np.all(np.bincount(np.round(frac).astype(int)) == 4)
-    # the kick stays far below the static overlap: |u| ~ v / omega << 1e-5 a
-    assert job.amplitude / 2e5 < 1e-5 * A * 0.1
-
-
-def test_writing_to_a_missing_directory_names_the_fix(tmp_path):
-    with pytest.raises(GranphonError, match="does not exist.*mkdir"):
-        lammps.write_lammps(paper(False), tmp_path / "nope", n_layers=8)
-
-
-def test_existing_run_is_not_overwritten_silently(tmp_path):
-    lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
-    with pytest.raises(GranphonError, match="overwrite=True"):
-        lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
-    lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16, overwrite=True)
-
-
 def test_missing_lammps_extra_says_how_to_install(monkeypatch):
     monkeypatch.setitem(sys.modules, "lammps", None)  # import lammps -> ImportError
     with pytest.raises(GranphonError, match=r'pip install "granphon\[lammps\]"'):
-        lammps._import_lammps()
+        import_lammps()
     assert not lammps.lammps_available()
-
-
-@pytest.mark.parametrize(
-    "kwargs, match",
-    [
-        ({"excitation": "spin"}, "unknown excitation"),
-        ({"direction": (1, 1, 0)}, "direction must be"),
-        ({"timestep": 1e-5}, "too large"),
-        ({"n_layers": 7}, "multiple of 2"),
-        ({"precompression": 0.0}, "precompression"),
-    ],
-)
-def test_bad_run_parameters_raise_granphon_errors(tmp_path, kwargs, match):
-    args = {"n_layers": 8, "n_samples": 16, **kwargs}
-    with pytest.raises(GranphonError, match=match):
-        lammps.write_lammps(paper(False), tmp_path, **args)
-
-
-def test_beads_that_only_nearly_touch_are_refused(tmp_path):
-    # granphon counts a gap of 1e-4 a as a contact (tolerance 1e-3); LAMMPS would not
-    atoms = granphon.make_packing(granphon.fcc(A), diameter=A * (1 - 1e-4))
-    crystal = GranularCrystal(atoms, LinearContact(2e5, 1.6e5))
-    with pytest.raises(GranphonError, match="stays open after the pre-compression"):
-        lammps.write_lammps(crystal, tmp_path, n_layers=8, n_samples=16)
-
-
-def test_reading_a_directory_without_a_run_names_the_fix(tmp_path):
-    with pytest.raises(GranphonError, match="write_lammps"):
-        lammps.read_layer_samples(tmp_path)
 
 
 # --------------------------------------------------------------------------------------
@@ -287,6 +199,7 @@ def branches(crystal, job, k):
 def test_lammps_ridges_lie_on_granphon_branches(name, tmp_path_factory):
     crystal, job, samples = lammps_run(name, tmp_path_factory)
     assert samples.neighbor_builds == 0  # contacts never change: a linear run
+    assert 0 < samples.loop_time < samples.elapsed
     assert samples.velocity.shape == (512, 64, 3)
     k, omega, mag = samples.dispersion_map(job.excitation)
     ridges = find_ridges(k, omega, mag)
