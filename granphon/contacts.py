@@ -1,4 +1,4 @@
-"""Contact laws: the stiffnesses of one bead-bead contact.
+"""Contact laws and contact kinematics: the stiffness of one bead-bead contact.
 
 The force and torque of a contact (paper, eqs. ``eqforce`` and ``eqmoment``) are
 
@@ -6,8 +6,25 @@ The force and torque of a contact (paper, eqs. ``eqforce`` and ``eqmoment``) are
     M = G . theta,   G = g_t n n + g_b (1 - n n)
 
 with ``delta`` the relative displacement of the contact point and ``theta`` the
-relative rotation.  A contact law supplies ``k_n, k_s`` (N/m) and ``g_b, g_t``
-(N m/rad) for each contact, possibly depending on the radii of the two beads.
+relative rotation.  A contact law (:class:`LinearContact`, :class:`HertzMindlin`)
+supplies ``k_n, k_s`` (N/m) and ``g_b, g_t`` (N m/rad) for each contact, possibly
+depending on the radii of the two beads; :func:`contact_matrices` writes ``K`` and
+``G`` and :func:`contact_blocks` the 6x6 stiffness blocks every other module reads.
+
+Contact kinematics (general form of the paper's eqs. ``eqforce``, ``eqmoment``,
+``eqmotrot``): degrees of freedom of a bead are ``q = (u_x, u_y, u_z, w_x, w_y, w_z)``
+(displacement in m, rotation in rad).  For a contact from bead ``i`` (radius ``r_i``)
+to bead ``j`` (radius ``r_j``) with unit normal ``n`` (from ``i`` to ``j``), the
+contact point lies at ``r_i n`` from bead ``i`` and
+
+* relative displacement ``delta = u_j - u_i + n x (r_i w_i + r_j w_j)``,
+* relative rotation ``theta = w_j - w_i``,
+* force on ``i``: ``F = K delta``; torque on ``i``: ``G theta + r_i n x F``.
+
+For equal beads (``r_i = r_j = a/2``, branch vector ``D = a n``) this is exactly the
+paper's law with ``delta = u_j - u_i + 1/2 D x (w_i + w_j)``.  The law derives from
+the contact energy ``1/2 delta.K.delta + 1/2 theta.G.theta``, so the 12x12 contact
+stiffness is ``B^T K B + A^T G A`` with ``delta = B q``, ``theta = A q``.
 """
 
 from __future__ import annotations
@@ -15,10 +32,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import GranphonError, check_nonnegative, check_positive
 
-__all__ = ["ContactLaw", "LinearContact", "HertzMindlin"]
+__all__ = [
+    "ContactLaw",
+    "LinearContact",
+    "HertzMindlin",
+    "contact_blocks",
+    "contact_matrices",
+    "cross_matrix",
+]
 
 
 class ContactLaw:
@@ -173,3 +198,104 @@ class HertzMindlin(ContactLaw):
         r_eff = diameter / 4.0
         delta = np.clip(np.asarray(overlap, float), 0.0, None)
         return 4.0 / 3.0 * self.effective_modulus * np.sqrt(r_eff) * delta**1.5
+
+
+# --- contact kinematics: the 6x6 blocks of the law ---------------------------------------
+def cross_matrix(v: ArrayLike) -> np.ndarray:
+    """Matrices ``[v]_x`` with ``[v]_x w = v x w``.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+        Vectors (any unit).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        Antisymmetric matrices in the unit of ``v``.
+    """
+    v = np.asarray(v, float)
+    out = np.zeros(v.shape[:-1] + (3, 3))
+    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
+    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
+    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
+    return out
+
+
+def contact_matrices(
+    normal: ArrayLike, k_n: ArrayLike, k_s: ArrayLike, g_b: ArrayLike, g_t: ArrayLike
+) -> tuple[np.ndarray, np.ndarray]:
+    """The force and moment stiffness tensors of contacts (paper, eqs. ``eqforce``,
+    ``eqmoment``): ``K = k_n n n + k_s (1 - n n)``, ``G = g_t n n + g_b (1 - n n)``.
+
+    Parameters
+    ----------
+    normal : array_like, shape (E, 3)
+        Unit contact normals.
+    k_n, k_s : array_like, shape (E,)
+        Normal and sliding stiffness (N/m).
+    g_b, g_t : array_like, shape (E,)
+        Rolling and twisting stiffness (N m/rad).
+
+    Returns
+    -------
+    K : ndarray, shape (E, 3, 3)
+        Force stiffness, N/m.
+    G : ndarray, shape (E, 3, 3)
+        Moment stiffness, N m/rad.
+    """
+    n = np.asarray(normal, float)
+    nn = n[:, :, None] * n[:, None, :]
+    tangential = np.eye(3) - nn
+    k_n, k_s, g_b, g_t = (np.asarray(v, float)[:, None, None] for v in (k_n, k_s, g_b, g_t))
+    return k_n * nn + k_s * tangential, g_t * nn + g_b * tangential
+
+
+def contact_blocks(
+    normal: ArrayLike,
+    r_i: ArrayLike,
+    r_j: ArrayLike,
+    k_n: ArrayLike,
+    k_s: ArrayLike,
+    g_b: ArrayLike,
+    g_t: ArrayLike,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The 6x6 stiffness blocks of contacts, the one place the contact law is written
+    (module docstring: kinematics of eqs. ``eqforce``, ``eqmoment``, ``eqmotrot``).
+
+    Parameters
+    ----------
+    normal : array_like, shape (E, 3)
+        Unit normals from bead ``i`` to bead ``j``.
+    r_i, r_j : array_like, shape (E,)
+        Radii (m) of the two beads.
+    k_n, k_s : array_like, shape (E,)
+        Normal and sliding stiffness (N/m).
+    g_b, g_t : array_like, shape (E,)
+        Rolling and twisting stiffness (N m/rad).
+
+    Returns
+    -------
+    H_ii, H_ij : ndarray, shape (E, 6, 6)
+        With ``q = (u, w)`` of each bead, the generalised force on bead ``i`` from
+        this contact is ``-(H_ii q_i + H_ij q_j)`` (N and N m).  The blocks of bead
+        ``j`` follow from the reversed contact: ``H_jj = H_ii(-n, r_j, r_i)`` and
+        ``H_ji = H_ij^T``.
+    """
+    n = np.asarray(normal, float)
+    r_i, r_j = np.asarray(r_i, float), np.asarray(r_j, float)
+    K, G = contact_matrices(n, k_n, k_s, g_b, g_t)
+    N = cross_matrix(n)
+    eye = np.eye(3)
+    B_i = np.zeros((len(n), 3, 6))
+    B_j = np.zeros((len(n), 3, 6))
+    B_i[:, :, :3] = -eye
+    B_i[:, :, 3:] = r_i[:, None, None] * N
+    B_j[:, :, :3] = eye
+    B_j[:, :, 3:] = r_j[:, None, None] * N
+    Bt_i = B_i.transpose(0, 2, 1)
+    H_ii = Bt_i @ (K @ B_i)
+    H_ij = Bt_i @ (K @ B_j)
+    H_ii[:, 3:, 3:] += G
+    H_ij[:, 3:, 3:] -= G
+    return H_ii, H_ij

@@ -1,90 +1,37 @@
 """The granular crystal: contacts of a packing and its 6-DOF force constants.
 
 Degrees of freedom of bead ``i`` are ``(u_x, u_y, u_z, w_x, w_y, w_z)`` at rows
-``6 i ... 6 i + 5`` (displacement in m, rotation in rad).
+``6 i ... 6 i + 5`` (displacement in m, rotation in rad).  The force constants are
+the contact law's 6x6 blocks (:func:`granphon.contacts.contact_blocks`, paper's eqs.
+``eqforce``, ``eqmoment``, ``eqmotrot``) summed over the contact list.
 
-Contact kinematics (general form of the paper's eqs. ``eqforce``, ``eqmoment``,
-``eqmotrot``): for a contact from bead ``i`` (radius ``r_i``) to bead ``j``
-(radius ``r_j``) with unit normal ``n`` (from ``i`` to ``j``), the contact point
-lies at ``r_i n`` from bead ``i`` and
-
-* relative displacement ``delta = u_j - u_i + n x (r_i w_i + r_j w_j)``,
-* relative rotation ``theta = w_j - w_i``,
-* force on ``i``: ``F = K delta``; torque on ``i``: ``G theta + r_i n x F``.
-
-For equal beads (``r_i = r_j = a/2``, ``D = a n``) this is exactly the paper's
-law with ``delta = u_j - u_i + 1/2 D x (w_i + w_j)``.  The law derives from the
-contact energy ``1/2 delta.K.delta + 1/2 theta.G.theta``, so the 12x12 contact
-stiffness is ``B^T K B + A^T G A`` with ``delta = B q``, ``theta = A q``.
+A :class:`GranularCrystal` is immutable: its arrays are read-only, its attributes
+cannot be rebound and :attr:`GranularCrystal.atoms` is a copy, so that the cached
+dynamical matrix always describes it.  To change a packing or a law, build a new
+crystal.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import TYPE_CHECKING
 
 import numpy as np
 from ase import Atoms
+from numpy.typing import ArrayLike
 
 from .build import bead_inertia, bead_mass, length_scale, validate_packing
-from .contacts import ContactLaw
-from .errors import GranphonError
+from .contacts import ContactLaw, contact_blocks, cross_matrix
+from .errors import GranphonError, ReadOnlyError
+
+if TYPE_CHECKING:
+    from phonopy import Phonopy
+
+    from .bands import BandStructure
+    from .dos import DensityOfStates
+    from .dynamics import DynamicalMatrix, Modes
 
 __all__ = ["Contacts", "GranularCrystal", "cross_matrix", "contact_blocks", "find_contacts"]
-
-
-def cross_matrix(v: np.ndarray) -> np.ndarray:
-    """Matrices ``[v]_x`` with ``[v]_x w = v x w``; ``v`` shape (..., 3) -> (..., 3, 3)."""
-    v = np.asarray(v, float)
-    out = np.zeros(v.shape[:-1] + (3, 3))
-    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
-    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
-    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
-    return out
-
-
-def contact_blocks(normal, r_i, r_j, k_n, k_s, g_b, g_t):
-    """The 6x6 stiffness blocks of contacts, the one place the contact law is written.
-
-    Parameters
-    ----------
-    normal : ndarray, shape (E, 3)
-        Unit normals from bead ``i`` to bead ``j``.
-    r_i, r_j : ndarray, shape (E,)
-        Radii (m) of the two beads.
-    k_n, k_s : ndarray, shape (E,)
-        Normal and sliding stiffness (N/m).
-    g_b, g_t : ndarray, shape (E,)
-        Rolling and twisting stiffness (N m/rad).
-
-    Returns
-    -------
-    H_ii, H_ij : ndarray, shape (E, 6, 6)
-        With ``q = (u, w)`` of each bead, the generalised force on bead ``i`` from
-        this contact is ``-(H_ii q_i + H_ij q_j)`` (N and N m).  The blocks of bead
-        ``j`` follow from the reversed contact: ``H_jj = H_ii(-n, r_j, r_i)`` and
-        ``H_ji = H_ij^T``.
-    """
-    n = np.asarray(normal, float)
-    nn = n[:, :, None] * n[:, None, :]
-    eye = np.eye(3)
-    K = k_n[:, None, None] * nn + k_s[:, None, None] * (eye - nn)
-    G = g_t[:, None, None] * nn + g_b[:, None, None] * (eye - nn)
-    N = cross_matrix(n)
-    E = len(n)
-    B_i = np.zeros((E, 3, 6))
-    B_j = np.zeros((E, 3, 6))
-    B_i[:, :, :3] = -eye
-    B_i[:, :, 3:] = r_i[:, None, None] * N
-    B_j[:, :, :3] = eye
-    B_j[:, :, 3:] = r_j[:, None, None] * N
-    KB_j = K @ B_j
-    KB_i = K @ B_i
-    Bt_i = B_i.transpose(0, 2, 1)
-    H_ii = Bt_i @ KB_i
-    H_ij = Bt_i @ KB_j
-    H_ii[:, 3:, 3:] += G
-    H_ij[:, 3:, 3:] -= G
-    return H_ii, H_ij
 
 
 @dataclass(frozen=True)
@@ -123,6 +70,11 @@ class Contacts:
     g_t: np.ndarray
     reverse: np.ndarray
 
+    def __post_init__(self) -> None:
+        # read-only copies: the crystal caches its dynamical matrix from these arrays
+        for f in fields(self):
+            object.__setattr__(self, f.name, _read_only(getattr(self, f.name)))
+
     def __len__(self) -> int:
         return len(self.i)
 
@@ -134,6 +86,34 @@ class Contacts:
     def coordination(self, n_beads: int) -> np.ndarray:
         """Number of contacts of each bead, shape (n_beads,)."""
         return np.bincount(self.i, minlength=n_beads)
+
+
+def _read_only(values: ArrayLike) -> np.ndarray:
+    """A read-only copy of ``values`` (any shape and dtype)."""
+    out = np.array(values)
+    out.flags.writeable = False
+    return out
+
+
+def _positive_shifts(shift: ArrayLike) -> np.ndarray:
+    """Which integer cell shifts are lexicographically positive (their first non-zero
+    component is positive), exactly for any integers: of ``s`` and ``-s`` exactly one
+    is positive unless ``s = 0``.
+
+    Parameters
+    ----------
+    shift : array_like of int, shape (E, 3)
+        Cell offsets (in units of the cell vectors).
+
+    Returns
+    -------
+    ndarray of bool, shape (E,)
+    """
+    s = np.asarray(shift)
+    nonzero = s != 0
+    first = np.argmax(nonzero, axis=1)  # index of the first non-zero component
+    lead = np.take_along_axis(s, first[:, None], axis=1)[:, 0]
+    return nonzero.any(axis=1) & (lead > 0)
 
 
 def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) -> Contacts:
@@ -183,32 +163,34 @@ def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) ->
         )
     # keep each contact once (i < j, or an image of itself with a positive shift), then
     # rebuild both directions exactly so that the dynamical matrix is exactly Hermitian
-    key = S[:, 0] * 1_000_000 + S[:, 1] * 1_000 + S[:, 2]
-    keep = (i < j) | ((i == j) & (key > 0))
+    keep = (i < j) | ((i == j) & _positive_shifts(S))
     i, j, S = i[keep], j[keep], S[keep]
-    cell = np.asarray(atoms.cell)
     pos = atoms.get_positions()
-    D = pos[j] + S @ cell - pos[i]
+    branch = pos[j] + S @ np.asarray(atoms.cell) - pos[i]
     m = len(i)
     ii = np.concatenate([i, j])
     jj = np.concatenate([j, i])
-    SS = np.concatenate([S, -S])
-    DD = np.concatenate([D, -D])
-    normal = DD / np.linalg.norm(DD, axis=1, keepdims=True)
+    shift = np.concatenate([S, -S]).astype(int)
+    vector = np.concatenate([branch, -branch])
+    normal = vector / np.linalg.norm(vector, axis=1, keepdims=True)
     r_i, r_j = radius[ii], radius[jj]
     k_n, k_s, g_b, g_t = (np.asarray(v, float) for v in contact.stiffness(r_i, r_j))
     reverse = np.concatenate([np.arange(m, 2 * m), np.arange(m)])
-    return Contacts(ii, jj, SS.astype(int), DD, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse)
+    return Contacts(ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse)
 
 
 class GranularCrystal:
     """A periodic bead packing with its contact law: the object everything reads.
 
+    The crystal is immutable (its dynamical matrix is cached): arrays are read-only,
+    attributes cannot be rebound, and :attr:`atoms` returns a copy.  To change the
+    packing or the law, build a new crystal.
+
     Parameters
     ----------
     atoms : ase.Atoms
         A packing (positions and cell in m, ``pbc=True``, arrays ``diameter`` in m
-        and ``density`` in kg/m^3); see :mod:`granphon.build`.
+        and ``density`` in kg/m^3); see :mod:`granphon.build`.  It is copied.
     contact : ContactLaw
         :class:`~granphon.LinearContact` or :class:`~granphon.HertzMindlin`.
     tolerance : float
@@ -216,14 +198,19 @@ class GranularCrystal:
 
     Attributes
     ----------
+    contact : ContactLaw
+        The contact law.
+    tolerance : float
+        Relative tolerance of contact detection.
     contacts : Contacts
-        Directed contact list.
+        Directed contact list (read-only arrays).
     mass, inertia : ndarray (n,)
-        Bead masses (kg) and moments of inertia (kg m^2).
+        Bead masses (kg) and moments of inertia (kg m^2), read-only.
     onsite : ndarray (n, 6, 6)
-        Real-space force constants of each bead with itself (N/m, N, N m/rad).
+        Real-space force constants of each bead with itself (N/m, N, N m/rad),
+        read-only.
     offsite : ndarray (E, 6, 6)
-        Force-constant block of each directed contact ``i -> j``.
+        Force-constant block of each directed contact ``i -> j``, read-only.
     """
 
     def __init__(self, atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3):
@@ -232,45 +219,65 @@ class GranularCrystal:
                 f"contact must be a granphon contact law (LinearContact or HertzMindlin), got "
                 f"{type(contact).__name__}"
             )
-        self.atoms = atoms.copy()
-        self.contact = contact
-        self.tolerance = tolerance
-        self.contacts = find_contacts(self.atoms, contact, tolerance)
-        self.mass = bead_mass(self.atoms)
-        self.inertia = bead_inertia(self.atoms)
-        c = self.contacts
+        own = atoms.copy()
+        contacts = find_contacts(own, contact, tolerance)
+        c = contacts
         H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.k_n, c.k_s, c.g_b, c.g_t)
-        n = len(self.atoms)
-        self.onsite = np.zeros((n, 6, 6))
-        np.add.at(self.onsite, c.i, H_ii)
-        self.offsite = H_ij
-        self._dyn = None
+        onsite = np.zeros((len(own), 6, 6))
+        np.add.at(onsite, c.i, H_ii)
+        init = object.__setattr__
+        init(self, "_atoms", own)
+        init(self, "contact", contact)
+        init(self, "tolerance", tolerance)
+        init(self, "contacts", contacts)
+        init(self, "mass", _read_only(bead_mass(own)))
+        init(self, "inertia", _read_only(bead_inertia(own)))
+        init(self, "onsite", _read_only(onsite))
+        init(self, "offsite", _read_only(H_ij))
+        init(self, "_dyn", None)
+
+    def __setattr__(self, name: str, value) -> None:
+        raise ReadOnlyError(
+            f"a GranularCrystal is immutable (it caches its dynamical matrix): cannot set "
+            f"{name!r}; build a new crystal, e.g. GranularCrystal(atoms, contact)"
+        )
+
+    def __delattr__(self, name: str) -> None:
+        raise ReadOnlyError(
+            f"a GranularCrystal is immutable: cannot delete {name!r}; build a new crystal"
+        )
 
     # --- plain properties -------------------------------------------------------------
     @property
+    def atoms(self) -> Atoms:
+        """The packing as :class:`ase.Atoms`: a copy (changing it leaves the crystal as it
+        is; build a new crystal from the changed copy)."""
+        return self._atoms.copy()
+
+    @property
     def n_beads(self) -> int:
         """Number of beads in the cell."""
-        return len(self.atoms)
+        return len(self._atoms)
 
     @property
     def n_branches(self) -> int:
         """Number of dispersion branches, ``6 n_beads``."""
-        return 6 * len(self.atoms)
+        return 6 * len(self._atoms)
 
     @property
     def cell(self) -> np.ndarray:
-        """Cell vectors as rows, m, shape (3, 3)."""
-        return np.asarray(self.atoms.cell)
+        """Cell vectors as rows, m, shape (3, 3) (a copy)."""
+        return np.array(self._atoms.cell)
 
     @property
     def reciprocal_cell(self) -> np.ndarray:
         """Reciprocal vectors as rows including 2 pi (rad/m), shape (3, 3)."""
-        return 2 * np.pi * np.asarray(self.atoms.cell.reciprocal())
+        return 2 * np.pi * np.asarray(self._atoms.cell.reciprocal())
 
     @property
     def volume(self) -> float:
         """Cell volume in m^3."""
-        return float(abs(self.atoms.cell.volume))
+        return float(abs(self._atoms.cell.volume))
 
     @property
     def mass_vector(self) -> np.ndarray:
@@ -280,67 +287,69 @@ class GranularCrystal:
     @property
     def diameter(self) -> np.ndarray:
         """Bead diameters in m, shape (n,)."""
-        return self.atoms.arrays["diameter"].copy()
+        return self._atoms.arrays["diameter"].copy()
 
     def __repr__(self) -> str:
         return (
-            f"GranularCrystal({self.atoms.get_chemical_formula()}, n_beads={self.n_beads}, "
+            f"GranularCrystal({self._atoms.get_chemical_formula()}, n_beads={self.n_beads}, "
             f"contacts={self.contacts.n_undirected}, contact={self.contact!r})"
         )
 
     # --- the dynamical matrix and its answers (granphon.dynamics) ------------------------
     @property
-    def dynamics(self):
+    def dynamics(self) -> DynamicalMatrix:
         """The :class:`~granphon.dynamics.DynamicalMatrix` of this crystal (cached)."""
         if self._dyn is None:
             from .dynamics import DynamicalMatrix
 
-            self._dyn = DynamicalMatrix(self)
+            object.__setattr__(self, "_dyn", DynamicalMatrix(self))
         return self._dyn
 
-    def dynamical_matrix(self, k) -> np.ndarray:
+    def dynamical_matrix(self, k: ArrayLike) -> np.ndarray:
         """Mass-scaled dynamical matrix; ``k`` (..., 3) Cartesian rad/m -> (..., 6n, 6n)
         complex Hermitian, in (rad/s)^2.  See :meth:`DynamicalMatrix.matrix`."""
         return self.dynamics.matrix(k)
 
-    def omega(self, k, progress: bool = False) -> np.ndarray:
+    def omega(self, k: ArrayLike, progress: bool = False) -> np.ndarray:
         """Angular frequencies (rad/s), ascending; ``k`` (..., 3) rad/m -> (..., 6n)."""
         return self.dynamics.omega(k, progress=progress)
 
-    def modes(self, k, direction=None):
+    def modes(self, k: ArrayLike, direction: ArrayLike | None = None) -> Modes:
         """Frequencies, eigenvectors and mode character at ``k`` (..., 3) rad/m; see
         :func:`granphon.dynamics.DynamicalMatrix.modes`."""
         return self.dynamics.modes(k, direction=direction)
 
-    def band_structure(self, path="auto", npoints: int = 200, **kwargs):
+    def band_structure(self, path="auto", npoints: int = 200, **kwargs) -> BandStructure:
         """Band structure along a k-path; see :func:`granphon.bands.band_structure`."""
         from .bands import band_structure
 
         return band_structure(self, path, npoints, **kwargs)
 
     # --- one-line conveniences to the modules that read a crystal ---------------------
-    def to_phonopy(self, supercell=None):
+    def to_phonopy(self, supercell: ArrayLike | None = None) -> Phonopy:
         """This crystal as a :class:`phonopy.Phonopy` (two pseudo-atoms per bead, SI in,
         Hz out); see :func:`granphon.io.phonopy.to_phonopy`."""
         from .io.phonopy import to_phonopy
 
         return to_phonopy(self, supercell)
 
-    def density_of_states(self, mesh=(20, 20, 20), **kwargs):
+    def density_of_states(self, mesh: ArrayLike = (20, 20, 20), **kwargs) -> DensityOfStates:
         """Density of states on a k-mesh (per rad/s per cell); see
         :func:`granphon.dos.density_of_states`."""
         from .dos import density_of_states
 
         return density_of_states(self, mesh, **kwargs)
 
-    def group_velocity(self, k, direction=None):
+    def group_velocity(self, k: ArrayLike, direction: ArrayLike | None = None) -> np.ndarray:
         """Group velocities (m/s) at ``k`` (..., 3) rad/m; see
         :func:`granphon.velocity.group_velocity`."""
         from .velocity import group_velocity
 
         return group_velocity(self, k, direction)
 
-    def phase_velocity(self, direction, wavenumber=None):
+    def phase_velocity(
+        self, direction: ArrayLike, wavenumber: ArrayLike | None = None
+    ) -> np.ndarray:
         """Phase velocities (m/s) along ``direction``; see
         :func:`granphon.velocity.phase_velocity`."""
         from .velocity import phase_velocity

@@ -16,12 +16,23 @@ eigenvalues are ``omega^2`` in (rad/s)^2.  The paper writes waves as
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .character import classify, mode_character, mode_directions, mode_labels
 from .errors import GranphonError
 
+if TYPE_CHECKING:
+    from .crystal import GranularCrystal
+
 __all__ = ["DynamicalMatrix", "Modes", "as_kpoints", "mode_labels", "mode_character"]
+
+#: The forms of the matrix: ``"complex"`` Hermitian ``D(k)`` in phonopy's phase
+#: convention, or ``"solver"``, the form the eigensolver uses (the real symmetric
+#: ``V^H D V`` where :attr:`DynamicalMatrix.real_form`, else ``D`` itself).
+FORMS = ("complex", "solver")
 
 #: Relative size of a negative omega^2 (against the largest diagonal element of D)
 #: that is accepted as round-off and clipped to zero.
@@ -30,7 +41,7 @@ NEGATIVE_TOLERANCE = 1e-9
 _MATRIX_BYTES = 64 * 2**20  # memory per chunk of k-points
 
 
-def as_kpoints(k, name: str = "k") -> np.ndarray:
+def as_kpoints(k: ArrayLike, name: str = "k") -> np.ndarray:
     """Validate wave vectors: array-like (..., 3) of finite real numbers (rad/m)."""
     try:
         arr = np.asarray(k, dtype=float)
@@ -90,53 +101,6 @@ class Modes:
         return 1.0 - self.translational
 
 
-def mode_character(eigenvectors: np.ndarray, direction: np.ndarray):
-    """Translational, longitudinal and axial weights of mass-weighted eigenvectors.
-
-    Parameters
-    ----------
-    eigenvectors : ndarray (N, 6n, nb)
-    direction : ndarray (N, 3)
-        Propagation directions (any length; zero rows give NaN directional weights).
-
-    Returns
-    -------
-    translational, longitudinal, axial : ndarray (N, nb)
-    """
-    N, dof, nb = eigenvectors.shape
-    e = eigenvectors.reshape(N, dof // 6, 2, 3, nb)
-    p = np.abs(e) ** 2
-    trans = p[:, :, 0].sum(axis=(1, 2))
-    rot = p[:, :, 1].sum(axis=(1, 2))
-    norm = np.linalg.norm(direction, axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        khat = direction / norm[:, None]
-        along = np.abs(np.einsum("nc,nbcm->nbm", khat, e[:, :, 0])) ** 2
-        about = np.abs(np.einsum("nc,nbcm->nbm", khat, e[:, :, 1])) ** 2
-        tiny = 1e-300
-        longitudinal = along.sum(1) / np.maximum(trans, tiny)
-        axial = about.sum(1) / np.maximum(rot, tiny)
-    total = trans + rot
-    trans = trans / total
-    undefined = norm == 0
-    longitudinal[undefined] = np.nan
-    axial[undefined] = np.nan
-    return trans, np.clip(longitudinal, 0, 1), np.clip(axial, 0, 1)
-
-
-def mode_labels(translational, longitudinal, axial) -> np.ndarray:
-    """The paper's labels (L, TR, RT, R; T or W without a direction) from the weights."""
-    translational = np.asarray(translational)
-    known = np.isfinite(longitudinal)
-    with np.errstate(invalid="ignore"):
-        labels = np.where(
-            translational >= 0.5,
-            np.where(known, np.where(longitudinal >= 0.5, "L", "TR"), "T"),
-            np.where(known, np.where(axial >= 0.5, "R", "RT"), "W"),
-        )
-    return labels.astype("<U2")
-
-
 def _negligible(part, whole) -> bool:
     scale = np.abs(whole).max() if np.size(whole) else 0.0
     return not np.size(part) or np.abs(part).max() <= 1e-12 * scale
@@ -178,7 +142,7 @@ class DynamicalMatrix:
     in chunks that bound memory.
     """
 
-    def __init__(self, crystal):
+    def __init__(self, crystal: GranularCrystal) -> None:
         c = crystal.contacts
         n = crystal.n_beads
         s = 1.0 / np.sqrt(crystal.mass_vector.reshape(n, 6))
@@ -250,20 +214,6 @@ class DynamicalMatrix:
                 self._V = V
         self.scale = float(np.max(np.abs(np.diagonal(self.onsite, axis1=1, axis2=2))))
 
-    def _products(self, k: np.ndarray, sin_matrix) -> tuple[np.ndarray, np.ndarray]:
-        """cos(k.D) @ Re + onsite and sin(k.D) @ sin_matrix, each (N, (6n)^2)."""
-        d = self._vectors
-        # k . D written out: BLAS is slow for these skinny products
-        theta = k[:, 0:1] * d[:, 0] + k[:, 1:2] * d[:, 1] + k[:, 2:3] * d[:, 2]
-        if self._dense:
-            re = np.einsum("nu,ux->nx", np.cos(theta), self._real)
-            im = np.einsum("nu,ux->nx", np.sin(theta), sin_matrix)
-        else:
-            re = np.asarray((self._real.T @ np.cos(theta).T).T)
-            im = np.asarray((sin_matrix.T @ np.sin(theta).T).T)
-        re += self._onsite
-        return re, im
-
     @property
     def size(self) -> int:
         """Matrix dimension ``6 n``."""
@@ -272,33 +222,107 @@ class DynamicalMatrix:
     def _chunk(self) -> int:
         return max(1, _MATRIX_BYTES // (16 * self.size**2 * 3))
 
-    def _build(self, k: np.ndarray) -> np.ndarray:
-        """D for k of shape (N, 3) -> (N, 6n, 6n) complex."""
-        re, im = self._products(k, self._imag)
-        out = np.empty(re.shape, complex)
-        out.real = re
-        out.imag = im
-        return out.reshape(len(k), self.size, self.size)
+    def _real_solver(self, form: str) -> bool:
+        """Whether ``form`` (one of :data:`FORMS`) means the real symmetric form."""
+        if form not in FORMS:
+            raise GranphonError(f"unknown form {form!r}: use one of {', '.join(FORMS)}")
+        return form == "solver" and self.real_form
 
-    def _build_real(self, k: np.ndarray) -> np.ndarray:
-        """The real symmetric ``V^H D V`` (see ``real_form``) for k (N, 3)."""
-        d = self._vectors
-        theta = k[:, 0:1] * d[:, 0] + k[:, 1:2] * d[:, 1] + k[:, 2:3] * d[:, 2]
-        out = np.einsum("nu,ux->nx", np.cos(theta), self._real_cos)
-        out += np.einsum("nu,ux->nx", np.sin(theta), self._real_sin)
-        out += self._real_onsite
-        return out.reshape(len(k), self.size, self.size)
+    def _weights(self, k: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
+        """Weights of the cos and sin block matrices in the ``order``-th k-derivative of
+        ``D``: ``d^n/dk^n`` of ``cos(k.b)``, ``sin(k.b)`` (``b`` branch vectors), for k
+        (N, 3) -> two (N * 3**order, U) arrays (rows: k, then Cartesian components)."""
+        b = self._vectors
+        # k . b written out: BLAS is slow for these skinny products
+        theta = k[:, 0:1] * b[:, 0] + k[:, 1:2] * b[:, 1] + k[:, 2:3] * b[:, 2]
+        cos, sin = np.cos(theta), np.sin(theta)
+        cos, sin = ((cos, sin), (-sin, cos), (-cos, -sin))[order]
+        if order == 0:
+            return cos, sin
+        moment = b.T if order == 1 else (b.T[:, None, :] * b.T[None, :, :]).reshape(9, -1)
+        U = len(b)
+        return (cos[:, None] * moment).reshape(-1, U), (sin[:, None] * moment).reshape(-1, U)
 
-    def matrix(self, k) -> np.ndarray:
-        """``D(k)`` in (rad/s)^2: ``k`` (..., 3) Cartesian rad/m -> (..., 6n, 6n) complex
-        Hermitian."""
+    @staticmethod
+    def _times(weights: np.ndarray, blocks) -> np.ndarray:
+        """``weights @ blocks``: (R, U) with a dense or sparse (U, size^2) -> (R, size^2)."""
+        if isinstance(blocks, np.ndarray):
+            return weights @ blocks
+        return np.asarray((blocks.T @ weights.T).T)
+
+    def _build(self, k: np.ndarray, order: int = 0, real: bool = False) -> np.ndarray:
+        """The ``order``-th k-derivative of ``D`` (``real``: of the real symmetric form)
+        for k (N, 3) -> (N, 3 (order times), 6n, 6n)."""
+        cos, sin = self._weights(k, order)
+        if real:
+            out = self._times(cos, self._real_cos) + self._times(sin, self._real_sin)
+            if order == 0:
+                out += self._real_onsite
+        else:
+            re = self._times(cos, self._real)
+            if order == 0:
+                re += self._onsite
+            out = np.empty(re.shape, complex)
+            out.real = re
+            out.imag = self._times(sin, self._imag)
+        return out.reshape((len(k),) + (3,) * order + (self.size, self.size))
+
+    def _batched(self, k: ArrayLike, order: int, form: str) -> np.ndarray:
+        real = self._real_solver(form)
         k = as_kpoints(k)
         flat = k.reshape(-1, 3)
-        out = np.empty((len(flat), self.size, self.size), complex)
-        step = self._chunk()
+        tail = (3,) * order + (self.size, self.size)
+        out = np.empty((len(flat),) + tail, float if real else complex)
+        step = max(1, self._chunk() // 3**order)
         for start in range(0, len(flat), step):
-            out[start : start + step] = self._build(flat[start : start + step])
-        return out.reshape(k.shape[:-1] + (self.size, self.size))
+            out[start : start + step] = self._build(flat[start : start + step], order, real)
+        return out.reshape(k.shape[:-1] + tail)
+
+    def matrix(self, k: ArrayLike, form: str = "complex") -> np.ndarray:
+        """The dynamical matrix ``D(k)`` in (rad/s)^2 (module docstring).
+
+        Parameters
+        ----------
+        k : array_like, shape (..., 3)
+            Cartesian wave vectors, rad/m.
+        form : {"complex", "solver"}
+            ``"complex"``: Hermitian ``D(k)`` (phase ``exp(i k.D_e)``); ``"solver"``:
+            the form :meth:`eigh` diagonalises (real symmetric ``V^H D(k) V`` if
+            :attr:`real_form`).
+
+        Returns
+        -------
+        ndarray, shape (..., 6n, 6n)
+            Complex, or real for the real solver form.
+        """
+        return self._batched(k, 0, form)
+
+    def derivative(self, k: ArrayLike, order: int = 1, form: str = "complex") -> np.ndarray:
+        """k-derivatives of :meth:`matrix`, exactly (no finite difference).
+
+        ``dD/dk_c = sum_e i b_ec H_e exp(i k.b_e) / sqrt(M_i M_j)`` (``b_e`` the branch
+        vector of contact ``e``, ``H_e`` its block), and ``order=2`` multiplies by
+        ``i b_ed`` once more.
+
+        Parameters
+        ----------
+        k : array_like, shape (..., 3)
+            Cartesian wave vectors, rad/m.
+        order : {1, 2}
+            First derivative ``dD/dk_c`` or second ``d^2 D/dk_c dk_d``.
+        form : {"complex", "solver"}
+            The gauge of :meth:`matrix` with the same ``form`` (the real symmetric one is
+            the derivative of the real symmetric matrix).
+
+        Returns
+        -------
+        ndarray, shape (..., 3, 6n, 6n) or (..., 3, 3, 6n, 6n)
+            In (rad/s)^2 m (order 1) or (rad/s)^2 m^2 (order 2); Hermitian (complex
+            form) or real symmetric (solver form) in the last two axes.
+        """
+        if order not in (1, 2):
+            raise GranphonError(f"derivative order must be 1 or 2, got {order!r}")
+        return self._batched(k, order, form)
 
     def _check_stable(self, w2: np.ndarray, k: np.ndarray) -> np.ndarray:
         bad = w2 < -NEGATIVE_TOLERANCE * self.scale
@@ -312,7 +336,7 @@ class DynamicalMatrix:
             )
         return np.clip(w2, 0.0, None)
 
-    def omega(self, k, progress: bool = False) -> np.ndarray:
+    def omega(self, k: ArrayLike, progress: bool = False) -> np.ndarray:
         """Angular frequencies in rad/s: ``k`` (..., 3) rad/m -> (..., 6n), ascending.
 
         Round-off negatives of ``omega^2`` (at most ``NEGATIVE_TOLERANCE`` of the largest
@@ -329,19 +353,47 @@ class DynamicalMatrix:
             starts = tqdm(starts, desc="omega(k)", unit="chunk")
         for start in starts:
             kk = flat[start : start + step]
-            D = self._build_real(kk) if self.real_form else self._build(kk)
-            w2 = np.linalg.eigvalsh(D)
+            dyn_kxy = self._build(kk, real=self.real_form)
+            w2 = np.linalg.eigvalsh(dyn_kxy)
             out[start : start + step] = np.sqrt(self._check_stable(w2, kk))
         return out.reshape(k.shape[:-1] + (self.size,))
 
-    def modes(self, k, direction=None) -> Modes:
+    def eigh(self, k: ArrayLike, form: str = "complex") -> tuple[np.ndarray, np.ndarray]:
+        """Frequencies and unit eigenvectors of :meth:`matrix` (stability as :meth:`omega`).
+
+        Parameters
+        ----------
+        k : array_like, shape (..., 3)
+            Cartesian wave vectors, rad/m.
+        form : {"complex", "solver"}
+            Gauge of the eigenvectors: that of :meth:`matrix` and :meth:`derivative` with
+            the same ``form`` (real eigenvectors for the real solver form).
+
+        Returns
+        -------
+        omega : ndarray, shape (..., 6n)
+            Angular frequencies, rad/s, ascending.
+        eigenvectors : ndarray, shape (..., 6n, 6n)
+            Mass-weighted eigenvectors as columns.
+        """
+        real = self._real_solver(form)
+        k = as_kpoints(k)
+        flat = k.reshape(-1, 3)
+        nb = self.size
+        w2, vec = np.linalg.eigh(self._build(flat, real=self.real_form))
+        if self.real_form and not real:
+            vec = self._V @ vec  # back to the gauge of D(k)
+        omega = np.sqrt(self._check_stable(w2, flat))
+        return omega.reshape(k.shape[:-1] + (nb,)), vec.reshape(k.shape[:-1] + (nb, nb))
+
+    def modes(self, k: ArrayLike, direction: ArrayLike | None = None) -> Modes:
         """Normal modes with their character.
 
         Parameters
         ----------
-        k : array (..., 3)
+        k : array_like, shape (..., 3)
             Wave vectors, Cartesian rad/m.
-        direction : array (3,) or (..., 3), optional
+        direction : array_like, shape (3,) or (..., 3), optional
             Direction used for longitudinal/axial weights where ``k`` is zero (at Gamma).
             Defaults to ``k`` itself.
 
@@ -350,26 +402,14 @@ class DynamicalMatrix:
         Modes
         """
         k = as_kpoints(k)
-        flat = k.reshape(-1, 3)
-        if direction is None:
-            dirs = flat
-        else:
-            d = as_kpoints(direction, "direction")
-            dirs = np.broadcast_to(d, k.shape).reshape(-1, 3)
-            dirs = np.where(np.linalg.norm(flat, axis=1, keepdims=True) > 0, flat, dirs)
-        if self.real_form:
-            w2, real_vec = np.linalg.eigh(self._build_real(flat))
-            vec = np.einsum("ij,njb->nib", self._V, real_vec)
-        else:
-            w2, vec = np.linalg.eigh(self.matrix(flat))
-        w = np.sqrt(self._check_stable(w2, flat))
-        trans, long_, axial = mode_character(vec, dirs)
-        labels = mode_labels(trans, long_, axial)
+        d = None if direction is None else as_kpoints(direction, "direction")
+        omega, vec = self.eigh(k.reshape(-1, 3))
+        trans, long_, axial, labels = classify(vec, mode_directions(k, d))
         shp = k.shape[:-1]
         nb = self.size
         return Modes(
             k=k,
-            omega=w.reshape(shp + (nb,)),
+            omega=omega.reshape(shp + (nb,)),
             eigenvectors=vec.reshape(shp + (nb, nb)),
             translational=trans.reshape(shp + (nb,)),
             longitudinal=long_.reshape(shp + (nb,)),

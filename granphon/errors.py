@@ -8,11 +8,16 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["GranphonError", "check_positive", "check_nonnegative", "check_int"]
+__all__ = ["GranphonError", "ReadOnlyError", "check_positive", "check_nonnegative", "check_int"]
 
 
 class GranphonError(ValueError):
     """Bad input to granphon: the message says what is wrong and how to fix it."""
+
+
+class ReadOnlyError(GranphonError, AttributeError):
+    """An attempt to change an immutable granphon object (also an AttributeError, as
+    for any read-only attribute); the message says what to build instead."""
 
 
 def _as_float(name: str, value) -> float:

@@ -2,14 +2,17 @@
 
 Group velocity (Hellmann-Feynman): with the mass-weighted dynamical matrix
 ``D(k)`` of :mod:`granphon.dynamics` (plane waves of eqs. ``eqmottrans``,
-``eqmotrot``; phase ``exp(i k.D_e)``) and its unit eigenvectors ``e_nu``,
+``eqmotrot``; phase ``exp(i k.b_e)`` with ``b_e`` the branch vector, the paper's
+``D``) and its unit eigenvectors ``e_nu``,
 
     v_nu(k) = d omega_nu / d k = Re(e_nu^H (dD/dk) e_nu) / (2 omega_nu),
-    dD/dk = sum_e i D_e H_e exp(i k.D_e) / sqrt(M_i M_j),
+    dD/dk = sum_e i b_e H_e exp(i k.b_e) / sqrt(M_i M_j)
 
-exact (no finite difference).  In a degenerate set the eigenvectors are first
-rotated to diagonalise the derivative along ``direction`` (default ``k``), so the
-velocity along the path is that of each continuing branch.
+(:meth:`DynamicalMatrix.derivative`), exact (no finite difference).  In a degenerate
+set the eigenvectors are first rotated to diagonalise the derivative along
+``direction`` (default ``k``), so the velocity along the path is that of each
+continuing branch; the rotation works inside each degenerate subspace only, so a
+velocity costs about two eigenvalue solves.
 
 Long-wavelength acoustic limit (the method of long waves): expanding
 ``D(k) = D_0 + D_1(k) + D_2(k)/2`` and eliminating every mode but the three rigid
@@ -36,11 +39,16 @@ Slowness surface: ``s(n) = n / c(n)`` (s/m) for the three acoustic branches; wav
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .dynamics import as_kpoints
+from .dynamics import DynamicalMatrix, as_kpoints
 from .errors import GranphonError, check_int
+
+if TYPE_CHECKING:
+    from .crystal import GranularCrystal
 
 __all__ = [
     "group_velocity",
@@ -55,39 +63,6 @@ __all__ = [
 DEGENERACY_TOLERANCE = 1e-7
 
 
-def _mass_scaled_blocks(crystal):
-    c = crystal.contacts
-    n = crystal.n_beads
-    s = 1.0 / np.sqrt(crystal.mass_vector.reshape(n, 6))
-    blocks = crystal.offsite * s[c.i][:, :, None] * s[c.j][:, None, :]
-    onsite = crystal.onsite * s[:, :, None] * s[:, None, :]
-    return blocks, onsite
-
-
-def _assemble(crystal, weights: np.ndarray, blocks: np.ndarray) -> np.ndarray:
-    """``sum_e weights[..., e] * blocks[e]`` placed at bead pair (i_e, j_e):
-    weights (N, E) complex -> (N, 6n, 6n)."""
-    c = crystal.contacts
-    n = crystal.n_beads
-    N, E = weights.shape
-    pair = c.i * n + c.j
-    expanded = np.zeros((E, n * n, 36))
-    expanded[np.arange(E), pair] = blocks.reshape(E, 36)
-    full = (weights @ expanded.reshape(E, n * n * 36)).reshape(N, n, n, 6, 6)
-    return full.transpose(0, 1, 3, 2, 4).reshape(N, 6 * n, 6 * n)
-
-
-def _dD_dk(crystal, k: np.ndarray) -> np.ndarray:
-    """Derivative of the mass-scaled D(k): k (N, 3) -> (N, 3, 6n, 6n), (rad/s)^2 m."""
-    blocks, _ = _mass_scaled_blocks(crystal)
-    D = crystal.contacts.vector
-    phase = np.exp(1j * (k @ D.T))  # (N, E)
-    N = len(k)
-    w = (1j * phase[:, None, :] * D.T[None, :, :]).reshape(N * 3, -1)
-    dof = crystal.n_branches
-    return _assemble(crystal, w, blocks).reshape(N, 3, dof, dof)
-
-
 def _direction(direction, shape, name="direction") -> np.ndarray:
     d = as_kpoints(direction, name)
     d = np.broadcast_to(d, shape).reshape(-1, 3)
@@ -97,23 +72,50 @@ def _direction(direction, shape, name="direction") -> np.ndarray:
     return d / norm[:, None]
 
 
-def _rotate_degenerate(omega, W):
-    """Unitary (N, nb, nb) that diagonalises ``W`` (N, nb, nb, Hermitian) inside each
-    set of degenerate ``omega`` (N, nb, ascending) and is the identity across sets."""
+def _resolve_degenerate(
+    omega: np.ndarray,
+    vec_kxn: np.ndarray,
+    dvec_kcxn: np.ndarray,
+    dirs: np.ndarray,
+    diag: np.ndarray,
+) -> None:
+    """Replace ``diag`` (N, nb, 3) in each set of degenerate ``omega`` (N, nb, ascending)
+    by the diagonal of ``e^H dD_c e`` in the basis of the set that diagonalises the
+    derivative along ``dirs`` (N, 3); ``vec_kxn`` (N, 6n, nb) are the eigenvectors and
+    ``dvec_kcxn`` (N, 3, 6n, nb) the derivatives applied to them.  Sets of equal size
+    are done together, each with matrices of its own size only."""
     N, nb = omega.shape
     scale = np.maximum(omega[:, -1:], 1e-300)
     new = np.ones((N, nb), bool)
     new[:, 1:] = np.diff(omega, axis=1) > DEGENERACY_TOLERANCE * scale
-    group = np.cumsum(new, axis=1)  # (N, nb) group id
-    same = group[:, :, None] == group[:, None, :]
-    Wm = np.where(same, W, 0.0)
-    bound = np.abs(Wm).sum(axis=(1, 2)) + 1.0
-    Wm = Wm + (group * (4.0 * bound[:, None]))[:, :, None] * np.eye(nb)
-    _, U = np.linalg.eigh(Wm)
-    return U
+    row, first = np.nonzero(new)  # every set: its k-point and first branch
+    starts = row * nb + first
+    sizes = np.diff(np.append(starts, N * nb))
+    for m in np.unique(sizes[sizes > 1]):
+        sel = sizes == m
+        rows, cols = row[sel][:, None], first[sel][:, None] + np.arange(m)  # (G, 1), (G, m)
+        e_gax = vec_kxn[rows, :, cols]  # (G, m, 6n)
+        de_gbcx = dvec_kcxn[rows, :, :, cols]  # (G, m, 3, 6n)
+        block_gcab = np.einsum("gax,gbcx->gcab", e_gax.conj(), de_gbcx)
+        along = np.einsum("gc,gcab->gab", dirs[rows[:, 0]], block_gcab)
+        _, U = np.linalg.eigh(along)
+        rotated = U.conj().swapaxes(-1, -2)[:, None] @ block_gcab @ U[:, None]
+        diag[rows, cols] = np.diagonal(rotated, axis1=-2, axis2=-1).real.swapaxes(1, 2)
 
 
-def acoustic_tensor(crystal) -> np.ndarray:
+def _hellmann_feynman(dyn: DynamicalMatrix, k: np.ndarray, dirs: np.ndarray) -> np.ndarray:
+    """Group velocities (N, nb, 3) in m/s at k (N, 3) rad/m, degenerate sets resolved
+    along ``dirs`` (N, 3); eigenvectors and derivative in the solver's gauge."""
+    omega, vec_kxn = dyn.eigh(k, form="solver")
+    ddyn_kcxy = dyn.derivative(k, form="solver")
+    dvec_kcxn = ddyn_kcxy @ vec_kxn[:, None]
+    diag = np.einsum("kxn,kcxn->knc", vec_kxn.conj(), dvec_kcxn).real
+    _resolve_degenerate(omega, vec_kxn, dvec_kcxn, dirs, diag)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(omega[:, :, None] > 0, diag / (2 * omega[:, :, None]), 0.0)
+
+
+def acoustic_tensor(crystal: GranularCrystal) -> np.ndarray:
     """Long-wavelength acoustic tensor ``Gamma[c, d, i, j]`` in (m/s)^2.
 
     ``omega^2 = eig_ij(sum_cd Gamma[c, d] k_c k_d) + O(k^4)`` for the three acoustic
@@ -126,43 +128,32 @@ def acoustic_tensor(crystal) -> np.ndarray:
     -------
     ndarray (3, 3, 3, 3), real, symmetric in (c, d) and in (i, j).
     """
-    blocks, onsite = _mass_scaled_blocks(crystal)
-    D = crystal.contacts.vector
+    dyn = crystal.dynamics
+    zero = np.zeros(3)
+    dyn_0 = dyn.matrix(zero).real
+    # D_1(k) = sum_c k_c i R_c, R_c = sum_e b_ec H_e (real, antisymmetric): dD/dk_c(0) = i R_c
+    R_cxy = dyn.derivative(zero).imag
+    # D_2(k) = -sum_cd k_c k_d S_cd, S_cd = sum_e b_ec b_ed H_e: d^2D/dk_c dk_d(0) = -S_cd
+    S_cdxy = -dyn.derivative(zero, order=2).real
     n = crystal.n_beads
     dof = 6 * n
-    D0 = _assemble(crystal, np.ones((1, len(D)), complex), blocks)[0]
-    D0 = D0 + _block_diag(onsite)
-    D0 = np.real(D0)
-    # D_1(k) = sum_c k_c i R_c with R_c = sum_e D_ec H_e (real, antisymmetric overall)
-    R = np.real(_assemble(crystal, D.T.astype(complex), blocks))  # (3, dof, dof)
-    # D_2(k) = -sum_cd k_c k_d S_cd with S_cd = sum_e D_ec D_ed H_e
-    DD = (D[:, :, None] * D[:, None, :]).reshape(len(D), 9).T  # (9, E)
-    S = np.real(_assemble(crystal, DD.astype(complex), blocks)).reshape(3, 3, dof, dof)
     mass = crystal.mass
     P = np.zeros((dof, 3))
     for a in range(3):
         P[6 * np.arange(n) + a, a] = np.sqrt(mass)
     P /= np.sqrt(mass.sum())
-    G = np.linalg.pinv(D0, rcond=1e-10, hermitian=True)
+    G = np.linalg.pinv(dyn_0, rcond=1e-10, hermitian=True)
     Q = np.eye(dof) - P @ P.T
     G = Q @ G @ Q
     # Gamma_cd = P^T [-S_cd / 2 + R_c G R_d] P   (i R_c G i R_d = -R_c G R_d)
-    RP = np.einsum("cxy,yj->cxj", R, P)  # (3, dof, 3)
+    RP = np.einsum("cxy,yj->cxj", R_cxy, P)  # (3, dof, 3)
     coupling = np.einsum("cxi,xy,dyj->cdij", RP, G, RP)  # P^T R_c^T G R_d P
     # R_c^T = -R_c, so P^T R_c G R_d P = -coupling
-    second = np.einsum("xi,cdxy,yj->cdij", P, S, P)
+    second = np.einsum("xi,cdxy,yj->cdij", P, S_cdxy, P)
     gamma = -0.5 * second - coupling
     gamma = 0.5 * (gamma + gamma.transpose(1, 0, 2, 3))
     gamma = 0.5 * (gamma + gamma.transpose(0, 1, 3, 2))
     return gamma
-
-
-def _block_diag(onsite: np.ndarray) -> np.ndarray:
-    n = len(onsite)
-    out = np.zeros((6 * n, 6 * n))
-    for b in range(n):  # n beads per cell: tiny
-        out[6 * b : 6 * b + 6, 6 * b : 6 * b + 6] = onsite[b]
-    return out
 
 
 def _acoustic(crystal, directions: np.ndarray):
@@ -185,7 +176,7 @@ def _acoustic(crystal, directions: np.ndarray):
     return c, vec, v
 
 
-def sound_speeds(crystal, direction) -> np.ndarray:
+def sound_speeds(crystal: GranularCrystal, direction: ArrayLike) -> np.ndarray:
     """Long-wavelength sound speeds (m/s) of the three acoustic branches along
     ``direction`` (..., 3) (any length) -> (..., 3), ascending (for FCC along a
     four-fold axis: TR, TR, L)."""
@@ -195,7 +186,9 @@ def sound_speeds(crystal, direction) -> np.ndarray:
     return c.reshape(d.shape[:-1] + (3,))
 
 
-def phase_velocity(crystal, direction, wavenumber=None) -> np.ndarray:
+def phase_velocity(
+    crystal: GranularCrystal, direction: ArrayLike, wavenumber: ArrayLike | None = None
+) -> np.ndarray:
     """Phase velocities ``omega / |k|`` (m/s).
 
     Parameters
@@ -225,7 +218,9 @@ def phase_velocity(crystal, direction, wavenumber=None) -> np.ndarray:
     return (omega / qq[:, None]).reshape(shape + (crystal.n_branches,))
 
 
-def group_velocity(crystal, k, direction=None) -> np.ndarray:
+def group_velocity(
+    crystal: GranularCrystal, k: ArrayLike, direction: ArrayLike | None = None
+) -> np.ndarray:
     """Group velocities ``d omega / d k`` (m/s) of every branch.
 
     Parameters
@@ -267,18 +262,9 @@ def group_velocity(crystal, k, direction=None) -> np.ndarray:
     out = np.empty((N, nb, 3))
     step = max(1, 2**24 // (16 * 4 * nb * nb))
     for s in range(0, N, step):
-        kk, dd = flat[s : s + step], dirs[s : s + step]
-        modes = crystal.modes(kk)
-        E = modes.eigenvectors
-        dD = _dD_dk(crystal, kk)  # (n, 3, nb, nb)
-        V = np.einsum("nxa,ncxy,nyb->ncab", E.conj(), dD, E)
-        W = np.einsum("nc,ncab->nab", dd, V)
-        U = _rotate_degenerate(modes.omega, W)
-        diag = np.real(np.einsum("nab,ncad,ndb->nbc", U.conj(), V, U))
-        w = modes.omega
-        with np.errstate(invalid="ignore", divide="ignore"):
-            v = np.where(w[:, :, None] > 0, diag / (2 * w[:, :, None]), 0.0)
-        out[s : s + step] = v
+        out[s : s + step] = _hellmann_feynman(
+            crystal.dynamics, flat[s : s + step], dirs[s : s + step]
+        )
     if np.any(at_gamma):
         _, _, v_ac = _acoustic(crystal, dirs[at_gamma])
         out[at_gamma, :3] = v_ac
@@ -319,7 +305,9 @@ class SlownessSurface:
 _PLANES = {"xy": ((1, 0, 0), (0, 1, 0)), "xz": ((1, 0, 0), (0, 0, 1)), "yz": ((0, 1, 0), (0, 0, 1))}
 
 
-def slowness_surface(crystal, plane="xy", npoints: int = 361) -> SlownessSurface:
+def slowness_surface(
+    crystal: GranularCrystal, plane: str | ArrayLike = "xy", npoints: int = 361
+) -> SlownessSurface:
     """Slowness and wave surfaces of the acoustic branches in a plane of directions.
 
     Parameters

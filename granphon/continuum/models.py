@@ -47,7 +47,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics import as_kpoints, mode_character, mode_labels
+from ..character import classify, mode_directions
+from ..dynamics import as_kpoints
 from ..errors import GranphonError
 from .tensors import ConstitutiveTensors, levi_civita, tensors
 
@@ -98,7 +99,7 @@ class ContinuumModes:
         Kinetic-energy fraction in translation; fraction of translation along k;
         fraction of rotation about k (NaN at k = 0).
     labels : ndarray of str (..., nb)
-        The paper's mode labels L, TR, RT, R (see :func:`granphon.dynamics.mode_labels`).
+        The paper's mode labels L, TR, RT, R (see :func:`granphon.character.mode_labels`).
     """
 
     k: np.ndarray
@@ -264,25 +265,14 @@ class ContinuumModel:
                 ContinuumInstabilityWarning,
                 stacklevel=2,
             )
-        if direction is None:
-            dirs = flat
-        else:
-            d = as_kpoints(direction, "direction")
-            dirs = np.broadcast_to(d, flat.shape)
-            dirs = np.where(np.linalg.norm(flat, axis=1, keepdims=True) > 0, flat, dirs)
+        d = None if direction is None else as_kpoints(direction, "direction")
+        trans, long_, axial, labels = classify(vec, mode_directions(flat, d))
         t = self.tensors
-        if self.micropolar:
-            trans, long_, axial = mode_character(vec, dirs)
-            # spin P = W - Gamma(U), from the physical amplitudes of each column
+        spin = None
+        if self.micropolar:  # spin P = W - Gamma(U), from the physical amplitudes
             U = vec[:, :3] / np.sqrt(t.rho)
             W = vec[:, 3:] / np.sqrt(t.J)
             spin = W - self.vorticity_operator(flat) @ U
-        else:
-            full = np.zeros((len(flat), 6, nb), complex)
-            full[:, :3] = vec
-            trans, long_, axial = mode_character(full, dirs)
-            spin = None
-        labels = mode_labels(trans, long_, axial)
         shp = k.shape[:-1]
 
         def r(a, *tail):

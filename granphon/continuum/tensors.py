@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..contacts import contact_matrices
 from ..errors import GranphonError
 
 __all__ = [
@@ -151,22 +152,23 @@ class ConstitutiveTensors:
         return bool(np.max(np.abs(getattr(self, name))) <= rtol * self.scale_of(name))
 
 
-def _sums(D, K, G, eps):
-    """Unnormalised lattice sums over contacts (E,) -> dict of tensors."""
-    KD = np.einsum("ejk,el->ejkl", K, D)  # K_jk D_l
-    Ke = np.einsum("ejk,klm,el->ejm", K, eps, D)  # K_jk eps_klm D_l
+def _sums(b, K, G, eps):
+    """Unnormalised lattice sums over contacts: branch vectors ``b`` (E, 3) in m (the
+    paper's ``D``, not the tensor ``D``), ``K``, ``G`` (E, 3, 3) -> dict of tensors."""
+    KD = np.einsum("ejk,el->ejkl", K, b)  # K_jk D_l
+    Ke = np.einsum("ejk,klm,el->ejm", K, eps, b)  # K_jk eps_klm D_l
     Ge = np.einsum("ejk,knm->ejnm", G, eps)  # G_jk eps_knm
     out = {
-        "C_raw": np.einsum("ejkl,ei->ijkl", KD, D),
-        "D": np.einsum("ejkl,em,ei->ijklm", KD, D, D) / 2,
-        "E6": np.einsum("ejkl,em,en,ei->ijklmn", KD, D, D, D),
-        "M": np.einsum("ejm,ei->ijm", Ke, D),
-        "N": np.einsum("ejm,ep,ei->ijmp", Ke, D, D) / 2,
-        "P": np.einsum("ejm,ep,eq,ei->ijmpq", Ke, D, D, D) / 4,
-        "Q": np.einsum("ejk,el,ei->ijkl", G, D, D),
-        "R": np.einsum("ejk,el,ep,ei->ijklp", G, D, D, D) / 2,
-        "S": np.einsum("ejnm,el,ei->ijnml", Ge, D, D) / 2,
-        "T": np.einsum("ejnm,el,ep,ei->ijnmlp", Ge, D, D, D) / 4,
+        "C_raw": np.einsum("ejkl,ei->ijkl", KD, b),
+        "D": np.einsum("ejkl,em,ei->ijklm", KD, b, b) / 2,
+        "E6": np.einsum("ejkl,em,en,ei->ijklmn", KD, b, b, b),
+        "M": np.einsum("ejm,ei->ijm", Ke, b),
+        "N": np.einsum("ejm,ep,ei->ijmp", Ke, b, b) / 2,
+        "P": np.einsum("ejm,ep,eq,ei->ijmpq", Ke, b, b, b) / 4,
+        "Q": np.einsum("ejk,el,ei->ijkl", G, b, b),
+        "R": np.einsum("ejk,el,ep,ei->ijklp", G, b, b, b) / 2,
+        "S": np.einsum("ejnm,el,ei->ijnml", Ge, b, b) / 2,
+        "T": np.einsum("ejnm,el,ep,ei->ijnmlp", Ge, b, b, b) / 4,
     }
     return out
 
@@ -192,14 +194,10 @@ def tensors(crystal) -> ConstitutiveTensors:
             "are undefined: build a GranularCrystal whose beads touch"
         )
     eps = levi_civita()
-    n = c.normal
-    nn = n[:, :, None] * n[:, None, :]
-    eye = np.eye(3)
-    K = c.k_n[:, None, None] * nn + c.k_s[:, None, None] * (eye - nn)
-    G = c.g_t[:, None, None] * nn + c.g_b[:, None, None] * (eye - nn)
-    D = c.vector
+    K, G = contact_matrices(c.normal, c.k_n, c.k_s, c.g_b, c.g_t)
+    b = c.vector  # branch vectors (the paper's D), m
     V = 2.0 * crystal.volume
-    s = _sums(D, K, G, eps)
+    s = _sums(b, K, G, eps)
     C_raw = s["C_raw"] / V
     # eqC2: C_ijkl = 1/(4V) sum K_jk D_l D_i + K_ik D_l D_j + K_jl D_k D_i + K_il D_k D_j
     C = 0.25 * (
@@ -211,14 +209,14 @@ def tensors(crystal) -> ConstitutiveTensors:
     E6 = s["E6"] / V
     per_bead = {}
     nb = crystal.n_beads
-    KD = np.einsum("ejk,el->ejkl", K, D)
-    Ke = np.einsum("ejk,klm,el->ejm", K, eps, D)
+    KD = np.einsum("ejk,el->ejkl", K, b)
+    Ke = np.einsum("ejk,klm,el->ejm", K, eps, b)
     Ge = np.einsum("ejk,knm->ejnm", G, eps)
     per_contact = {
-        "D": np.einsum("ejkl,em,ei->eijklm", KD, D, D) / (2 * V),
-        "N": np.einsum("ejm,ep,ei->eijmp", Ke, D, D) / (2 * V),
-        "R": np.einsum("ejk,el,ep,ei->eijklp", G, D, D, D) / (2 * V),
-        "T": np.einsum("ejnm,el,ep,ei->eijnmlp", Ge, D, D, D) / (4 * V),
+        "D": np.einsum("ejkl,em,ei->eijklm", KD, b, b) / (2 * V),
+        "N": np.einsum("ejm,ep,ei->eijmp", Ke, b, b) / (2 * V),
+        "R": np.einsum("ejk,el,ep,ei->eijklp", G, b, b, b) / (2 * V),
+        "T": np.einsum("ejnm,el,ep,ei->eijnmlp", Ge, b, b, b) / (4 * V),
         "force": KD,
         "moment": Ke,
     }
