@@ -5,7 +5,7 @@ import pytest
 from conftest import RHO, A, random_rotation
 
 import granphon as gp
-from granphon.crystal import contact_blocks, cross_matrix
+from granphon.contacts import contact_blocks, cross_matrix
 
 
 def _random_k(rng, n, scale=np.pi / A):
@@ -307,3 +307,52 @@ def test_packing_without_inversion_uses_the_complex_solver(paper_contact, rng):
     assert np.allclose(
         crystal.omega(k) ** 2, np.clip(w2, 0, None), rtol=1e-10, atol=1e-12 * w2.max()
     )
+
+
+def _central_difference(f, k, h):
+    """(f(k + h e_c) - f(k - h e_c)) / 2h for c = x, y, z, stacked on axis 1."""
+    return np.stack([(f(k + h * e) - f(k - h * e)) / (2 * h) for e in np.eye(3)], axis=1)
+
+
+@pytest.mark.parametrize("form", ["complex", "solver"])
+@pytest.mark.parametrize("name", ["hcp_crystal", "fcc_rolling"])
+def test_derivative_is_the_gradient_of_the_matrix(name, form, request, rng):
+    dyn = request.getfixturevalue(name).dynamics
+    k = _random_k(rng, 4)
+    h = 1e-4 * np.pi / A
+    first = dyn.derivative(k, form=form)
+    assert first.shape == (4, 3, dyn.size, dyn.size)
+    fd = _central_difference(lambda q: dyn.matrix(q, form=form), k, h)
+    assert np.abs(first - fd).max() < 1e-7 * np.abs(first).max()
+    second = dyn.derivative(k, order=2, form=form)
+    assert second.shape == (4, 3, 3, dyn.size, dyn.size)
+    fd2 = _central_difference(lambda q: dyn.derivative(q, form=form), k, h)
+    assert np.abs(second - fd2).max() < 1e-7 * np.abs(second).max()
+    np.testing.assert_allclose(second, second.swapaxes(1, 2), atol=1e-14 * np.abs(second).max())
+    # Hermitian (complex form) or real symmetric (the solver's real form)
+    assert np.abs(first - np.conj(first.swapaxes(-1, -2))).max() < 1e-13 * np.abs(first).max()
+    assert np.isrealobj(first) == (form == "solver" and dyn.real_form)
+
+
+def test_solver_form_is_the_complex_matrix_in_the_eigenvector_gauge(hcp_crystal, rng):
+    dyn = hcp_crystal.dynamics
+    assert dyn.real_form
+    k = _random_k(rng, 5)
+    w, vec = dyn.eigh(k, form="solver")
+    assert np.isrealobj(vec)
+    np.testing.assert_allclose(w, hcp_crystal.omega(k), rtol=1e-10)
+    real = dyn.matrix(k, form="solver")
+    resid = real @ vec - vec * w[:, None, :] ** 2
+    assert np.abs(resid).max() < 1e-9 * np.abs(real).max()
+    # the same derivative elements in both gauges (non-degenerate modes)
+    _, cvec = dyn.eigh(k)
+    diag = np.einsum("kxn,kcxy,kyn->knc", vec, dyn.derivative(k, form="solver"), vec)
+    cdiag = np.einsum("kxn,kcxy,kyn->knc", cvec.conj(), dyn.derivative(k), cvec).real
+    np.testing.assert_allclose(diag, cdiag, atol=1e-9 * np.abs(diag).max())
+
+
+def test_bad_form_and_order_raise(fcc_crystal):
+    with pytest.raises(gp.GranphonError, match="form"):
+        fcc_crystal.dynamics.matrix([0.0, 0.0, 0.0], form="real")
+    with pytest.raises(gp.GranphonError, match="order"):
+        fcc_crystal.dynamics.derivative([0.0, 0.0, 0.0], order=3)

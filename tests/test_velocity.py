@@ -192,3 +192,30 @@ def test_slowness_plot_draws_three_acoustic_branches_with_units(fcc, kind):
     plt.close(fig)
     with pytest.raises(GranphonError, match="kind"):
         plot_slowness(s, kind="ray")
+
+
+def test_supercell_group_velocity_is_the_gradient_of_omega_and_costs_few_eigensolves(fcc):
+    """A 32-bead supercell (the complex solver, 192 branches, folded bands): exact
+    velocities equal central differences of omega, and cost a few times omega (the
+    degenerate-set projection works in each set's subspace, never nb^4)."""
+    import time
+
+    big = GranularCrystal(fcc.atoms.repeat((2, 4, 4)), fcc.contact)
+    assert big.n_branches == 192
+    k = np.random.default_rng(5).uniform(-1, 1, (2, 3)) * np.pi / A
+    v = group_velocity(big, k)
+    fd = fd_gradient(big, k, 1e-3)
+    assert np.max(np.abs(v - fd)) / np.max(np.abs(v)) < 1e-6
+
+    def best(f):
+        times = []
+        for _ in range(3):
+            start = time.perf_counter()
+            f()
+            times.append(time.perf_counter() - start)
+        return min(times)
+
+    # about 2.5x omega measured single-threaded (eigh alone is about 2.5x eigvalsh);
+    # 20x leaves room for a loaded machine and is far below the former nb^4 projection
+    # (over 1000x omega)
+    assert best(lambda: group_velocity(big, k)) < 20 * best(lambda: big.omega(k))
