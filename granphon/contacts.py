@@ -269,10 +269,9 @@ def contact_blocks(
         Unit normals from bead ``i`` to bead ``j``.
     r_i, r_j : array_like, shape (E,)
         Radii (m) of the two beads.
-    k_n, k_s : array_like, shape (E,)
-        Normal and sliding stiffness (N/m).
-    g_b, g_t : array_like, shape (E,)
-        Rolling and twisting stiffness (N m/rad).
+    k_n, k_s, g_b, g_t : array_like, shape (E,)
+        Normal, sliding (N/m), rolling and twisting (N m/rad) stiffness, as in
+        :func:`contact_matrices`.
 
     Returns
     -------

@@ -1,16 +1,20 @@
-"""Dynamical matrix ``D(k)`` of a granular crystal, batched over wave vectors,
-and its eigenvalues, eigenvectors and mode character.
+"""Dynamical matrix ``D(k)`` of a granular crystal, batched over wave vectors, its
+exact k-derivatives, and its eigenvalues and eigenvectors (mode character:
+:mod:`granphon.character`).
 
 Plane waves ``q_b(R) = Q_b exp(i k.(R + x_b))`` of the 6-DOF equations of motion
 (paper, eqs. ``eqmottrans``, ``eqmotrot``) give ``omega^2 Q = D(k) Q`` with
 
     D_ab(k) = (M_a M_b)^(-1/2) [ delta_ab sum_{e from a} H_ii(e)
-                                 + sum_{e: a -> b} H_ij(e) exp(i k.D_e) ]
+                                 + sum_{e: a -> b} H_ij(e) exp(i k.b_e) ]
 
-where ``M = diag(m, m, m, I, I, I)`` and ``D_e`` is the branch vector of the
-directed contact ``e`` (phonopy's phase convention).  ``D(k)`` is Hermitian and its
-eigenvalues are ``omega^2`` in (rad/s)^2.  The paper writes waves as
+where ``M = diag(m, m, m, I, I, I)``, ``H`` the contact blocks of
+:func:`granphon.contacts.contact_blocks` and ``b_e`` the branch vector of the directed
+contact ``e`` (the paper's ``D``; phonopy's phase convention).  ``D(k)`` is Hermitian
+and its eigenvalues are ``omega^2`` in (rad/s)^2.  The paper writes waves as
 ``exp(i(omega t - k.x))``; that is ``k -> -k``, which leaves ``omega`` unchanged.
+:meth:`DynamicalMatrix.derivative` gives ``dD/dk`` (group velocities,
+:mod:`granphon.velocity`) and ``d^2 D/dk^2`` (long-wave limit) from the same blocks.
 """
 
 from __future__ import annotations
@@ -137,9 +141,16 @@ class DynamicalMatrix:
     """Batched ``D(k)`` of a :class:`~granphon.GranularCrystal`.
 
     The real-space blocks are mass-scaled once; ``D(k)`` for N wave vectors is two
-    real products, ``cos(k.D) @ Re`` and ``sin(k.D) @ Im``, of (N, U) phases with
-    (U, P*36) block matrices (U contacts, P bead pairs that carry a block), computed
-    in chunks that bound memory.
+    real products, ``cos(k.b) @ Re`` and ``sin(k.b) @ Im`` (``b`` branch vectors), of
+    (N, U) phases with (U, (6n)^2) block matrices (U contacts), computed in chunks that
+    bound memory; its k-derivatives are the same products with the derivatives of the
+    phases (:meth:`derivative`).
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+        The crystal whose force constants (``onsite``, ``offsite``) and contact list
+        are read once.
     """
 
     def __init__(self, crystal: GranularCrystal) -> None:
@@ -150,7 +161,7 @@ class DynamicalMatrix:
         self.onsite = crystal.onsite * s[:, :, None] * s[:, None, :]
         blocks = crystal.offsite * s[c.i][:, :, None] * s[c.j][:, None, :]
         # each contact once ("forward" half of the directed list): the block at (i, j) is
-        # exp(i k.D) H and at (j, i) its Hermitian conjugate, so with exp(i k.D) = cos + i sin
+        # exp(i k.b) H and at (j, i) its Hermitian conjugate, so with exp(i k.b) = cos + i sin
         #   Re D += cos (H at (i, j), H^T at (j, i)),  Im D += sin (H at (i, j), -H^T at (j, i))
         fwd = np.flatnonzero(np.arange(len(c.i)) < c.reverse)
         i, j, H = c.i[fwd], c.j[fwd], blocks[fwd]
@@ -286,7 +297,7 @@ class DynamicalMatrix:
         k : array_like, shape (..., 3)
             Cartesian wave vectors, rad/m.
         form : {"complex", "solver"}
-            ``"complex"``: Hermitian ``D(k)`` (phase ``exp(i k.D_e)``); ``"solver"``:
+            ``"complex"``: Hermitian ``D(k)`` (phase ``exp(i k.b_e)``); ``"solver"``:
             the form :meth:`eigh` diagonalises (real symmetric ``V^H D(k) V`` if
             :attr:`real_form`).
 

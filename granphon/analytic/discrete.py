@@ -6,7 +6,7 @@ The paper's FCC orientation (eq. ``eqvecposition``): x normal to the square
 With ``k = (k_x, 0, 0)`` and ``kappa = k_x a / (2 sqrt 2)`` the 6x6 dynamical matrix
 of this star splits into ``u_x`` (mode L), ``w_x`` (mode R) and two identical 2x2
 blocks ``(u_y, w_z)`` and ``(u_z, w_y)`` (modes TR and RT).  Derived from the contact
-law of :func:`granphon.crystal.contact_blocks` (``m = m_b``, ``I = m a^2 / 10``)::
+law of :func:`granphon.contacts.contact_blocks` (``m = m_b``, ``I = m a^2 / 10``)::
 
     omega_L^2 = 8 (k_n + k_s) sin^2 kappa / m                                 (eqdispnormal)
     omega_R^2 = 20 k_s (1 + cos^2 kappa) / m + 80 (g_b + g_t) sin^2 kappa / (m a^2)
