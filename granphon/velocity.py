@@ -11,8 +11,9 @@ Group velocity (Hellmann-Feynman): with the mass-weighted dynamical matrix
 (:meth:`DynamicalMatrix.derivative`), exact (no finite difference).  In a degenerate
 set the eigenvectors are first rotated to diagonalise the derivative along
 ``direction`` (default ``k``), so the velocity along the path is that of each
-continuing branch; the rotation works inside each degenerate subspace only, so a
-velocity costs about two eigenvalue solves.
+continuing branch.  The rotation works inside each degenerate subspace only, so the
+cost is one eigensolve with eigenvectors (about 2.5 times :meth:`omega`'s) and three
+matrix products per k-point.
 
 Long-wavelength acoustic limit (the method of long waves): expanding
 ``D(k) = D_0 + D_1(k) + D_2(k)/2`` and eliminating every mode but the three rigid

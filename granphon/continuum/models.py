@@ -46,6 +46,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..character import classify, mode_directions
 from ..dynamics import as_kpoints
@@ -226,7 +227,9 @@ class ContinuumModel:
         return H.reshape(k.shape[:-1] + (6, 6))
 
     # --- solutions -----------------------------------------------------------------------
-    def solve(self, k, direction=None, warn: bool = True) -> ContinuumModes:
+    def solve(
+        self, k: ArrayLike, direction: ArrayLike | None = None, warn: bool = True
+    ) -> ContinuumModes:
         """Plane-wave frequencies and polarisations at ``k`` (..., 3) rad/m.
 
         ``direction`` (3,) is used for the mode character where ``k = 0``.  Unstable
@@ -298,7 +301,7 @@ class ContinuumModel:
         :meth:`solve` for the ``unstable`` mask."""
         return self.solve(k, warn=warn).omega
 
-    def modes(self, k, direction=None) -> ContinuumModes:
+    def modes(self, k: ArrayLike, direction: ArrayLike | None = None) -> ContinuumModes:
         """Frequencies and polarisations; alias of :meth:`solve`."""
         return self.solve(k, direction=direction)
 
