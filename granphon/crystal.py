@@ -75,6 +75,10 @@ class Contacts:
         for f in fields(self):
             object.__setattr__(self, f.name, _read_only(getattr(self, f.name)))
 
+    def __setstate__(self, state: dict) -> None:  # copies and pickles stay read-only
+        for name, value in state.items():
+            object.__setattr__(self, name, _read_only(value))
+
     def __len__(self) -> int:
         return len(self.i)
 
@@ -241,6 +245,12 @@ class GranularCrystal:
             f"a GranularCrystal is immutable (it caches its dynamical matrix): cannot set "
             f"{name!r}; build a new crystal, e.g. GranularCrystal(atoms, contact)"
         )
+
+    def __setstate__(self, state: dict) -> None:  # copies and pickles stay read-only
+        for name, value in state.items():
+            if isinstance(value, np.ndarray):
+                value = _read_only(value)
+            object.__setattr__(self, name, value)
 
     def __delattr__(self, name: str) -> None:
         raise ReadOnlyError(

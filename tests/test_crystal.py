@@ -60,6 +60,22 @@ def test_crystal_attributes_cannot_be_rebound_or_deleted(crystal, name, paper_co
     np.testing.assert_array_equal(crystal.omega(K), before)
 
 
+@pytest.mark.parametrize("how", ["deepcopy", "pickle"])
+def test_copies_of_a_crystal_are_immutable_too(crystal, how):
+    import copy
+    import pickle
+
+    before = crystal.omega(K)
+    other = copy.deepcopy(crystal) if how == "deepcopy" else pickle.loads(pickle.dumps(crystal))
+    for arr in [getattr(other, n) for n in ARRAYS] + [
+        getattr(other.contacts, n) for n in CONTACT_ARRAYS
+    ]:
+        assert not arr.flags.writeable
+    with pytest.raises(ReadOnlyError, match="build a new crystal"):
+        other.onsite = None
+    np.testing.assert_array_equal(other.omega(K), before)
+
+
 def test_atoms_and_cell_are_copies(crystal):
     before = crystal.omega(K)
     atoms = crystal.atoms
