@@ -196,7 +196,7 @@ def test_slowness_plot_draws_three_acoustic_branches_with_units(fcc, kind):
 
 def test_supercell_group_velocity_is_the_gradient_of_omega_and_costs_few_eigensolves(fcc):
     """A 32-bead supercell (the complex solver, 192 branches, folded bands): exact
-    velocities equal central differences of omega, and cost a few times omega (the
+    velocities equal central differences of omega, and cost a few eigensolves (the
     degenerate-set projection works in each set's subspace, never nb^4)."""
     import time
 
@@ -215,7 +215,8 @@ def test_supercell_group_velocity_is_the_gradient_of_omega_and_costs_few_eigenso
             times.append(time.perf_counter() - start)
         return min(times)
 
-    # about 2.5x omega measured single-threaded (eigh alone is about 2.5x eigvalsh);
-    # 20x leaves room for a loaded machine and is far below the former nb^4 projection
-    # (over 1000x omega)
-    assert best(lambda: group_velocity(big, k)) < 20 * best(lambda: big.omega(k))
+    # measured: about 2.4 times one eigensolve with eigenvectors of the same matrices
+    # (4-5 times omega); the former nb^4 projection took over 1000 times omega.  The
+    # reference is an eigh, which a loaded machine slows down as much as the velocity.
+    matrices = big.dynamical_matrix(k)
+    assert best(lambda: group_velocity(big, k)) < 6 * best(lambda: np.linalg.eigh(matrices))
