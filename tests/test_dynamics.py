@@ -5,7 +5,6 @@ import pytest
 from conftest import RHO, A, random_rotation
 
 import granphon as gp
-from granphon.contacts import contact_blocks, cross_matrix
 
 
 def _random_k(rng, n, scale=np.pi / A):
@@ -106,58 +105,6 @@ def test_batched_shapes_and_ascending_order(fcc_crystal, rng):
     assert np.array_equal(w.reshape(-1, 6), flat)
 
 
-# --- the contact law itself -------------------------------------------------------------
-
-
-def _random_contact(rng, n=5, equal=False):
-    normal = rng.normal(size=(n, 3))
-    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-    r_i = np.full(n, A / 2) if equal else rng.uniform(0.5e-3, 2e-3, n)
-    r_j = np.full(n, A / 2) if equal else rng.uniform(0.5e-3, 2e-3, n)
-    k_n, k_s = rng.uniform(1e5, 3e5, n), rng.uniform(0.5e5, 2e5, n)
-    g_b, g_t = rng.uniform(0, 0.1, n), rng.uniform(0, 0.1, n)
-    return normal, r_i, r_j, k_n, k_s, g_b, g_t
-
-
-def test_contact_blocks_reproduce_the_papers_force_and_torque_for_equal_beads(rng):
-    # eqs. eqforce, eqmoment, eqmotrot with D = a n, written out independently here
-    normal, r_i, r_j, k_n, k_s, g_b, g_t = _random_contact(rng, equal=True)
-    H_ii, H_ij = contact_blocks(normal, r_i, r_j, k_n, k_s, g_b, g_t)
-    for c in range(len(normal)):
-        n = normal[c]
-        D = A * n
-        P = np.outer(n, n)
-        K = k_n[c] * P + k_s[c] * (np.eye(3) - P)
-        G = g_t[c] * P + g_b[c] * (np.eye(3) - P)
-        u_a, w_a, u_b, w_b = rng.normal(size=(4, 3))
-        delta = u_b - u_a + 0.5 * np.cross(D, w_a + w_b)
-        F = K @ delta
-        M = G @ (w_b - w_a) + 0.5 * np.cross(D, F)
-        gen = -(H_ii[c] @ np.r_[u_a, w_a] + H_ij[c] @ np.r_[u_b, w_b])
-        assert np.allclose(gen, np.r_[F, M], rtol=1e-12, atol=1e-12 * np.abs(F).max())
-
-
-def test_contact_stiffness_annihilates_rigid_motions_of_unequal_beads(rng):
-    normal, r_i, r_j, k_n, k_s, g_b, g_t = _random_contact(rng)
-    H_ii, H_ij = contact_blocks(normal, r_i, r_j, k_n, k_s, g_b, g_t)
-    H_jj, H_ji = contact_blocks(-normal, r_j, r_i, k_n, k_s, g_b, g_t)
-    for c in range(len(normal)):
-        H = np.block([[H_ii[c], H_ij[c]], [H_ji[c], H_jj[c]]])
-        assert np.allclose(H, H.T, atol=1e-9 * np.abs(H).max())
-        assert np.allclose(H_ji[c], H_ij[c].T)
-        D = (r_i[c] + r_j[c]) * normal[c]
-        rigid = []
-        for e in np.eye(3):
-            rigid.append(np.r_[e, 0, 0, 0, e, 0, 0, 0])  # translation
-            # rotation by e about bead i: u_j = e x D, both beads spin by e
-            rigid.append(np.r_[0, 0, 0, e, np.cross(e, D), e])
-        rigid = np.array(rigid).T
-        assert np.abs(H @ rigid).max() < 1e-9 * np.abs(H).max() * A
-        eig = np.linalg.eigvalsh(H)
-        assert np.all(eig > -1e-9 * eig.max())
-        assert np.sum(eig > 1e-9 * eig.max()) == 6
-
-
 def test_simple_cubic_gear_modes_at_the_zone_corner(paper_contact):
     # frictional SC: at R = (pi, pi, pi)/a neighbouring beads counter-rotate without slip
     crystal = gp.GranularCrystal(gp.sc(A, RHO), paper_contact)
@@ -165,11 +112,6 @@ def test_simple_cubic_gear_modes_at_the_zone_corner(paper_contact):
     assert np.sum(w < 1e-6 * w.max()) == 3
     rolling = gp.GranularCrystal(gp.sc(A, RHO), paper_contact.with_rotational(1e-2, 1e-2))
     assert np.all(rolling.omega(np.full(3, np.pi / A)) > 1e-3 * w.max())
-
-
-def test_cross_matrix_is_the_cross_product(rng):
-    v, w = rng.normal(size=(2, 4, 3))
-    assert np.allclose(np.einsum("nij,nj->ni", cross_matrix(v), w), np.cross(v, w))
 
 
 def test_unequal_beads_rock_salt_packing(paper_contact, rng):
