@@ -5,7 +5,6 @@ import pytest
 from conftest import RHO, A, random_rotation
 
 import granphon as gp
-from granphon.crystal import contact_blocks, cross_matrix
 
 
 def _random_k(rng, n, scale=np.pi / A):
@@ -106,58 +105,6 @@ def test_batched_shapes_and_ascending_order(fcc_crystal, rng):
     assert np.array_equal(w.reshape(-1, 6), flat)
 
 
-# --- the contact law itself -------------------------------------------------------------
-
-
-def _random_contact(rng, n=5, equal=False):
-    normal = rng.normal(size=(n, 3))
-    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-    r_i = np.full(n, A / 2) if equal else rng.uniform(0.5e-3, 2e-3, n)
-    r_j = np.full(n, A / 2) if equal else rng.uniform(0.5e-3, 2e-3, n)
-    k_n, k_s = rng.uniform(1e5, 3e5, n), rng.uniform(0.5e5, 2e5, n)
-    g_b, g_t = rng.uniform(0, 0.1, n), rng.uniform(0, 0.1, n)
-    return normal, r_i, r_j, k_n, k_s, g_b, g_t
-
-
-def test_contact_blocks_reproduce_the_papers_force_and_torque_for_equal_beads(rng):
-    # eqs. eqforce, eqmoment, eqmotrot with D = a n, written out independently here
-    normal, r_i, r_j, k_n, k_s, g_b, g_t = _random_contact(rng, equal=True)
-    H_ii, H_ij = contact_blocks(normal, r_i, r_j, k_n, k_s, g_b, g_t)
-    for c in range(len(normal)):
-        n = normal[c]
-        D = A * n
-        P = np.outer(n, n)
-        K = k_n[c] * P + k_s[c] * (np.eye(3) - P)
-        G = g_t[c] * P + g_b[c] * (np.eye(3) - P)
-        u_a, w_a, u_b, w_b = rng.normal(size=(4, 3))
-        delta = u_b - u_a + 0.5 * np.cross(D, w_a + w_b)
-        F = K @ delta
-        M = G @ (w_b - w_a) + 0.5 * np.cross(D, F)
-        gen = -(H_ii[c] @ np.r_[u_a, w_a] + H_ij[c] @ np.r_[u_b, w_b])
-        assert np.allclose(gen, np.r_[F, M], rtol=1e-12, atol=1e-12 * np.abs(F).max())
-
-
-def test_contact_stiffness_annihilates_rigid_motions_of_unequal_beads(rng):
-    normal, r_i, r_j, k_n, k_s, g_b, g_t = _random_contact(rng)
-    H_ii, H_ij = contact_blocks(normal, r_i, r_j, k_n, k_s, g_b, g_t)
-    H_jj, H_ji = contact_blocks(-normal, r_j, r_i, k_n, k_s, g_b, g_t)
-    for c in range(len(normal)):
-        H = np.block([[H_ii[c], H_ij[c]], [H_ji[c], H_jj[c]]])
-        assert np.allclose(H, H.T, atol=1e-9 * np.abs(H).max())
-        assert np.allclose(H_ji[c], H_ij[c].T)
-        D = (r_i[c] + r_j[c]) * normal[c]
-        rigid = []
-        for e in np.eye(3):
-            rigid.append(np.r_[e, 0, 0, 0, e, 0, 0, 0])  # translation
-            # rotation by e about bead i: u_j = e x D, both beads spin by e
-            rigid.append(np.r_[0, 0, 0, e, np.cross(e, D), e])
-        rigid = np.array(rigid).T
-        assert np.abs(H @ rigid).max() < 1e-9 * np.abs(H).max() * A
-        eig = np.linalg.eigvalsh(H)
-        assert np.all(eig > -1e-9 * eig.max())
-        assert np.sum(eig > 1e-9 * eig.max()) == 6
-
-
 def test_simple_cubic_gear_modes_at_the_zone_corner(paper_contact):
     # frictional SC: at R = (pi, pi, pi)/a neighbouring beads counter-rotate without slip
     crystal = gp.GranularCrystal(gp.sc(A, RHO), paper_contact)
@@ -165,11 +112,6 @@ def test_simple_cubic_gear_modes_at_the_zone_corner(paper_contact):
     assert np.sum(w < 1e-6 * w.max()) == 3
     rolling = gp.GranularCrystal(gp.sc(A, RHO), paper_contact.with_rotational(1e-2, 1e-2))
     assert np.all(rolling.omega(np.full(3, np.pi / A)) > 1e-3 * w.max())
-
-
-def test_cross_matrix_is_the_cross_product(rng):
-    v, w = rng.normal(size=(2, 4, 3))
-    assert np.allclose(np.einsum("nij,nj->ni", cross_matrix(v), w), np.cross(v, w))
 
 
 def test_unequal_beads_rock_salt_packing(paper_contact, rng):
@@ -307,3 +249,52 @@ def test_packing_without_inversion_uses_the_complex_solver(paper_contact, rng):
     assert np.allclose(
         crystal.omega(k) ** 2, np.clip(w2, 0, None), rtol=1e-10, atol=1e-12 * w2.max()
     )
+
+
+def _central_difference(f, k, h):
+    """(f(k + h e_c) - f(k - h e_c)) / 2h for c = x, y, z, stacked on axis 1."""
+    return np.stack([(f(k + h * e) - f(k - h * e)) / (2 * h) for e in np.eye(3)], axis=1)
+
+
+@pytest.mark.parametrize("form", ["complex", "solver"])
+@pytest.mark.parametrize("name", ["hcp_crystal", "fcc_rolling"])
+def test_derivative_is_the_gradient_of_the_matrix(name, form, request, rng):
+    dyn = request.getfixturevalue(name).dynamics
+    k = _random_k(rng, 4)
+    h = 1e-4 * np.pi / A
+    first = dyn.derivative(k, form=form)
+    assert first.shape == (4, 3, dyn.size, dyn.size)
+    fd = _central_difference(lambda q: dyn.matrix(q, form=form), k, h)
+    assert np.abs(first - fd).max() < 1e-7 * np.abs(first).max()
+    second = dyn.derivative(k, order=2, form=form)
+    assert second.shape == (4, 3, 3, dyn.size, dyn.size)
+    fd2 = _central_difference(lambda q: dyn.derivative(q, form=form), k, h)
+    assert np.abs(second - fd2).max() < 1e-7 * np.abs(second).max()
+    np.testing.assert_allclose(second, second.swapaxes(1, 2), atol=1e-14 * np.abs(second).max())
+    # Hermitian (complex form) or real symmetric (the solver's real form)
+    assert np.abs(first - np.conj(first.swapaxes(-1, -2))).max() < 1e-13 * np.abs(first).max()
+    assert np.isrealobj(first) == (form == "solver" and dyn.real_form)
+
+
+def test_solver_form_is_the_complex_matrix_in_the_eigenvector_gauge(hcp_crystal, rng):
+    dyn = hcp_crystal.dynamics
+    assert dyn.real_form
+    k = _random_k(rng, 5)
+    w, vec = dyn.eigh(k, form="solver")
+    assert np.isrealobj(vec)
+    np.testing.assert_allclose(w, hcp_crystal.omega(k), rtol=1e-10)
+    real = dyn.matrix(k, form="solver")
+    resid = real @ vec - vec * w[:, None, :] ** 2
+    assert np.abs(resid).max() < 1e-9 * np.abs(real).max()
+    # the same derivative elements in both gauges (non-degenerate modes)
+    _, cvec = dyn.eigh(k)
+    diag = np.einsum("kxn,kcxy,kyn->knc", vec, dyn.derivative(k, form="solver"), vec)
+    cdiag = np.einsum("kxn,kcxy,kyn->knc", cvec.conj(), dyn.derivative(k), cvec).real
+    np.testing.assert_allclose(diag, cdiag, atol=1e-9 * np.abs(diag).max())
+
+
+def test_bad_form_and_order_raise(fcc_crystal):
+    with pytest.raises(gp.GranphonError, match="form"):
+        fcc_crystal.dynamics.matrix([0.0, 0.0, 0.0], form="real")
+    with pytest.raises(gp.GranphonError, match="order"):
+        fcc_crystal.dynamics.derivative([0.0, 0.0, 0.0], order=3)

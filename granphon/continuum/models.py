@@ -46,8 +46,10 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..dynamics import as_kpoints, mode_character, mode_labels
+from ..character import classify, mode_directions
+from ..dynamics import as_kpoints
 from ..errors import GranphonError
 from .tensors import ConstitutiveTensors, levi_civita, tensors
 
@@ -98,7 +100,7 @@ class ContinuumModes:
         Kinetic-energy fraction in translation; fraction of translation along k;
         fraction of rotation about k (NaN at k = 0).
     labels : ndarray of str (..., nb)
-        The paper's mode labels L, TR, RT, R (see :func:`granphon.dynamics.mode_labels`).
+        The paper's mode labels L, TR, RT, R (see :func:`granphon.character.mode_labels`).
     """
 
     k: np.ndarray
@@ -225,7 +227,9 @@ class ContinuumModel:
         return H.reshape(k.shape[:-1] + (6, 6))
 
     # --- solutions -----------------------------------------------------------------------
-    def solve(self, k, direction=None, warn: bool = True) -> ContinuumModes:
+    def solve(
+        self, k: ArrayLike, direction: ArrayLike | None = None, warn: bool = True
+    ) -> ContinuumModes:
         """Plane-wave frequencies and polarisations at ``k`` (..., 3) rad/m.
 
         ``direction`` (3,) is used for the mode character where ``k = 0``.  Unstable
@@ -264,25 +268,14 @@ class ContinuumModel:
                 ContinuumInstabilityWarning,
                 stacklevel=2,
             )
-        if direction is None:
-            dirs = flat
-        else:
-            d = as_kpoints(direction, "direction")
-            dirs = np.broadcast_to(d, flat.shape)
-            dirs = np.where(np.linalg.norm(flat, axis=1, keepdims=True) > 0, flat, dirs)
+        d = None if direction is None else as_kpoints(direction, "direction")
+        trans, long_, axial, labels = classify(vec, mode_directions(flat, d))
         t = self.tensors
-        if self.micropolar:
-            trans, long_, axial = mode_character(vec, dirs)
-            # spin P = W - Gamma(U), from the physical amplitudes of each column
+        spin = None
+        if self.micropolar:  # spin P = W - Gamma(U), from the physical amplitudes
             U = vec[:, :3] / np.sqrt(t.rho)
             W = vec[:, 3:] / np.sqrt(t.J)
             spin = W - self.vorticity_operator(flat) @ U
-        else:
-            full = np.zeros((len(flat), 6, nb), complex)
-            full[:, :3] = vec
-            trans, long_, axial = mode_character(full, dirs)
-            spin = None
-        labels = mode_labels(trans, long_, axial)
         shp = k.shape[:-1]
 
         def r(a, *tail):
@@ -308,7 +301,7 @@ class ContinuumModel:
         :meth:`solve` for the ``unstable`` mask."""
         return self.solve(k, warn=warn).omega
 
-    def modes(self, k, direction=None) -> ContinuumModes:
+    def modes(self, k: ArrayLike, direction: ArrayLike | None = None) -> ContinuumModes:
         """Frequencies and polarisations; alias of :meth:`solve`."""
         return self.solve(k, direction=direction)
 
