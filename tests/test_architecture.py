@@ -57,6 +57,8 @@ def _imports(module: str, path: Path) -> set[str]:
     deps: set[str] = set()
 
     def visit(node: ast.AST, stack: list[ast.AST]) -> None:
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            return  # annotations only: never imported at run time
         if isinstance(node, ast.ImportFrom) and not _allowed(module, stack):
             deps.update(_resolve(module, path, node))
         elif isinstance(node, ast.Import) and not _allowed(module, stack):
