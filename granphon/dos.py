@@ -100,7 +100,7 @@ class DensityOfStates:
             return float(np.sum(values) * (self.omega[1] - self.omega[0]))
         return float(np.trapezoid(values, self.omega))
 
-    def evaluate(self, omega, part: str = "total") -> np.ndarray:
+    def evaluate(self, omega: ArrayLike, part: str = "total") -> np.ndarray:
         """Re-broaden the sampled modes at arbitrary angular frequencies ``omega`` (rad/s)
         with this DOS's method and width; states per (rad/s) per cell."""
         self.integral(part)  # validates the name

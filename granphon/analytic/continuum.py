@@ -28,6 +28,7 @@ printed characteristic equation of the enhanced rolling/twisting case (after eq.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = [
     "fcc_x_components",
@@ -43,7 +44,9 @@ __all__ = [
 SQ2 = np.sqrt(2.0)
 
 
-def fcc_x_components(k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
+def fcc_x_components(
+    k_n: float, k_s: float, a: float, rho_b: float, g_b: float = 0.0, g_t: float = 0.0
+) -> dict:
     """Hand-derived FCC tensor components used along x (SI units, see module doc)."""
     return {
         "C11": SQ2 * (k_n + k_s) / a,
@@ -60,7 +63,17 @@ def fcc_x_components(k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
     }
 
 
-def tr_rt_from_components(kx, rho, J, C44, M, p1=0.0, p2=0.0, Q=0.0, s=0.0):
+def tr_rt_from_components(
+    kx: ArrayLike,
+    rho: float,
+    J: float,
+    C44: float,
+    M: float,
+    p1: float = 0.0,
+    p2: float = 0.0,
+    Q: float = 0.0,
+    s: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
     """TR and RT angular frequencies (rad/s) from the characteristic equation in
     tensor components (module docstring); ``kx`` rad/m (array) -> (TR, RT), signed
     (negative where ``omega^2 < 0``)."""
@@ -77,7 +90,15 @@ def _signed_sqrt(x):
     return np.sign(x) * np.sqrt(np.abs(x))
 
 
-def cosserat_fcc_x(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
+def cosserat_fcc_x(
+    kx: ArrayLike,
+    k_n: float,
+    k_s: float,
+    a: float,
+    rho_b: float,
+    g_b: float = 0.0,
+    g_t: float = 0.0,
+) -> dict:
     """Cosserat dispersion of FCC along x (eqs. ``eqdispCossTRRT``,
     ``eqdispCossTRRTCOH``, ``eqpurerotCOH``), explicit in the stiffnesses.
 
@@ -104,7 +125,15 @@ def cosserat_fcc_x(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
     }
 
 
-def enhanced_fcc_x(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
+def enhanced_fcc_x(
+    kx: ArrayLike,
+    k_n: float,
+    k_s: float,
+    a: float,
+    rho_b: float,
+    g_b: float = 0.0,
+    g_t: float = 0.0,
+) -> dict:
     """Enhanced micropolar dispersion of FCC along x (eqs. ``eqdispTRRTenh``,
     ``eqdispTRRTenhCOH`` and the R-mode relations of Sec. VII), corrected: ``135/2``
     for the printed ``145/2``, the powers of ``a`` and the sign of the
@@ -138,13 +167,21 @@ def enhanced_fcc_x(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
     }
 
 
-def omega_rotational_zero(k_s, a, rho_b) -> float:
+def omega_rotational_zero(k_s: float, a: float, rho_b: float) -> float:
     """``omega_RT(0) = omega_R(0) = sqrt(240 K_S / (pi rho_b a^3))`` (rad/s), the same in
     the discrete, Cosserat and enhanced models (eq. ``eqcutoffkzerocoh``)."""
     return float(np.sqrt(240 * k_s / (np.pi * rho_b * a**3)))
 
 
-def cosserat_fcc_x_long_wave(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
+def cosserat_fcc_x_long_wave(
+    kx: ArrayLike,
+    k_n: float,
+    k_s: float,
+    a: float,
+    rho_b: float,
+    g_b: float = 0.0,
+    g_t: float = 0.0,
+) -> dict:
     """Long-wavelength forms of the Cosserat model along x (Sec. VI): ``TR ~ sqrt(C44 /
     rho) k``, ``RT ~ w0 (1 + (a^2/80 + (3 G_B + G_T)/(16 K_S)) k^2)`` (eq.
     ``eqRTcossCOH``), ``R ~ w0 (1 + (G_B + G_T)/(8 K_S) k^2)`` (eq. ``eqRcossCOH``)."""
@@ -158,7 +195,15 @@ def cosserat_fcc_x_long_wave(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
     }
 
 
-def enhanced_fcc_x_long_wave(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
+def enhanced_fcc_x_long_wave(
+    kx: ArrayLike,
+    k_n: float,
+    k_s: float,
+    a: float,
+    rho_b: float,
+    g_b: float = 0.0,
+    g_t: float = 0.0,
+) -> dict:
     """Long-wavelength forms of the enhanced model along x (eqs. ``eqLWenhTR``,
     ``eqLWenhRT``, ``eqLWenhR``, ``eqLWenhRCOH``, ``eqLWenhRTCOH``): equal to the
     discrete ones, ``RT ~ w0 (1 + ((3 G_B + G_T)/(16 K_S) - 11 a^2/320) k^2)``,
@@ -173,7 +218,7 @@ def enhanced_fcc_x_long_wave(kx, k_n, k_s, a, rho_b, g_b=0.0, g_t=0.0) -> dict:
     }
 
 
-def cosserat_tr_cutoff(k_n, k_s, a, rho_b) -> float:
+def cosserat_tr_cutoff(k_n: float, k_s: float, a: float, rho_b: float) -> float:
     """Large-k limit of the frictional Cosserat TR mode (Sec. VI),
     ``2 sqrt(M213 C44 / (J (M213 + 2 C44))) = sqrt(240 (K_N+K_S) K_S / (pi rho_b a^3
     (K_N + 3 K_S)))`` rad/s (the paper prints ``4/a sqrt(240 ... / (pi rho_b a ...))``,

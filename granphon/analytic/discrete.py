@@ -28,12 +28,16 @@ All inputs and outputs in SI units: ``k_x`` in rad/m, lengths in m, masses in kg
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..contacts import LinearContact
 from ..errors import GranphonError, check_positive
+
+if TYPE_CHECKING:
+    from ..crystal import GranularCrystal
 
 __all__ = ["DiscreteFCC", "LongWave"]
 
@@ -114,7 +118,7 @@ class DiscreteFCC:
         return cls(a, np.pi * rho * a**3 / 6.0, k_n, k_s, g_b, g_t)
 
     @classmethod
-    def from_crystal(cls, crystal) -> DiscreteFCC:
+    def from_crystal(cls, crystal: GranularCrystal) -> DiscreteFCC:
         """Parameters of a :class:`~granphon.GranularCrystal` that is the paper's FCC.
 
         Accepted: one bead per cell, 12 contacts of equal stiffness forming the FCC
@@ -148,7 +152,7 @@ class DiscreteFCC:
         return cls(a, mass, float(c.k_n[0]), float(c.k_s[0]), float(c.g_b[0]), float(c.g_t[0]))
 
     # --- dispersion ------------------------------------------------------------------
-    def kappa(self, k_x) -> np.ndarray:
+    def kappa(self, k_x: ArrayLike) -> np.ndarray:
         """Normalised wavenumber ``kappa = k_x a / (2 sqrt 2)`` (dimensionless) of ``k_x``
         (rad/m, any shape); ``kappa = pi/2`` at the X point ``k_x = pi sqrt2 / a``."""
         try:
@@ -159,12 +163,12 @@ class DiscreteFCC:
             raise GranphonError("k_x contains NaN or infinite values: give finite rad/m")
         return k * self.diameter / (2.0 * SQRT2)
 
-    def omega_L(self, k_x) -> np.ndarray:
+    def omega_L(self, k_x: ArrayLike) -> np.ndarray:
         """Longitudinal mode ``(U_x, 0, 0, 0, 0, 0)``, eq. ``eqdispnormal`` (rad/s)."""
         s2 = np.sin(self.kappa(k_x)) ** 2
         return np.sqrt(8.0 * (self.k_n + self.k_s) * s2 / self.mass)
 
-    def omega_R(self, k_x) -> np.ndarray:
+    def omega_R(self, k_x: ArrayLike) -> np.ndarray:
         """Rotational mode ``(0, 0, 0, W_x, 0, 0)`` (rad/s): the unlabelled R-mode
         equations after ``eqdispnormal`` (frictional) and before ``eqdispcohRTTR``."""
         kap = self.kappa(k_x)
@@ -173,7 +177,7 @@ class DiscreteFCC:
             (20.0 * self.k_s * (1 + np.cos(kap) ** 2) + g * np.sin(kap) ** 2) / self.mass
         )
 
-    def tr_rt_block(self, k_x):
+    def tr_rt_block(self, k_x: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Entries ``A, B^2, C`` ((rad/s)^2, (rad/s)^4, (rad/s)^2) of the mass-weighted
         2x2 block ``[[A, i B], [-i B, C]]`` of ``(u_y, w_z)`` (module docstring)."""
         s2 = np.sin(self.kappa(k_x)) ** 2
@@ -192,17 +196,17 @@ class DiscreteFCC:
             lower = np.where(upper > 0, det / np.where(upper > 0, upper, 1.0), 0.0)
         return lower, upper
 
-    def omega_TR(self, k_x) -> np.ndarray:
+    def omega_TR(self, k_x: ArrayLike) -> np.ndarray:
         """Transverse-rotational mode (minus sign of ``eqdispcohRTTR``), rad/s: the
         acoustic branch of the ``(u_y, w_z)`` and ``(u_z, w_y)`` blocks (twice degenerate)."""
         return np.sqrt(self._tr_rt_squared(k_x)[0])
 
-    def omega_RT(self, k_x) -> np.ndarray:
+    def omega_RT(self, k_x: ArrayLike) -> np.ndarray:
         """Rotational-transverse mode (plus sign of ``eqdispcohRTTR``), rad/s: the
         optical branch of the ``(u_y, w_z)`` and ``(u_z, w_y)`` blocks (twice degenerate)."""
         return np.sqrt(self._tr_rt_squared(k_x)[1])
 
-    def dispersion(self, k_x) -> dict[str, np.ndarray]:
+    def dispersion(self, k_x: ArrayLike) -> dict[str, np.ndarray]:
         """All four branches: ``{"L", "TR", "RT", "R"}`` -> omega (rad/s), shape of ``k_x``."""
         return {
             "L": self.omega_L(k_x),
@@ -275,7 +279,7 @@ class DiscreteFCC:
             beta_R=float((self.g_b + self.g_t) / (8.0 * ks) - a**2 / 32.0),
         )
 
-    def long_wave_dispersion(self, k_x) -> dict[str, np.ndarray]:
+    def long_wave_dispersion(self, k_x: ArrayLike) -> dict[str, np.ndarray]:
         """The long-wavelength approximations of :meth:`long_wave` evaluated at ``k_x``
         (rad/m): ``{"L", "TR", "RT", "R"}`` -> omega (rad/s)."""
         k = self.kappa(k_x) * 2.0 * SQRT2 / self.diameter

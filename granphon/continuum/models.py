@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -52,6 +53,9 @@ from ..character import classify, mode_directions
 from ..dynamics import as_kpoints
 from ..errors import GranphonError
 from .tensors import ConstitutiveTensors, levi_civita, tensors
+
+if TYPE_CHECKING:
+    from ..crystal import GranularCrystal
 
 __all__ = [
     "ContinuumModel",
@@ -169,7 +173,7 @@ class ContinuumModel:
         return f"{type(self).__name__}(rho={self.tensors.rho:.6g} kg/m^3)"
 
     # --- the plane-wave operators --------------------------------------------------------
-    def stiffness(self, k) -> np.ndarray:
+    def stiffness(self, k: ArrayLike) -> np.ndarray:
         """Plane-wave stiffness ``A(k)`` acting on ``q = (U, P)``: ``k`` (N, 3) rad/m ->
         (N, 6, 6) complex (N/m^3 ... SI), rows (translation eq., rotation eq.)."""
         t = self.tensors
@@ -203,12 +207,12 @@ class ContinuumModel:
         )
         return out
 
-    def vorticity_operator(self, k) -> np.ndarray:
+    def vorticity_operator(self, k: ArrayLike) -> np.ndarray:
         """``G(k)`` with ``Gamma = G U`` (eq. ``eqsolidrot``): (N, 3) -> (N, 3, 3) complex."""
         s = -1j * np.asarray(k, float)
         return 0.5 * np.einsum("ijc,nj->nic", _EPS, s)
 
-    def matrix(self, k) -> np.ndarray:
+    def matrix(self, k: ArrayLike) -> np.ndarray:
         """Mass-scaled operator ``H(k)`` whose eigenvalues are ``omega^2`` (rad/s)^2:
         ``k`` (..., 3) rad/m -> (..., nb, nb) complex, in variables
         ``(sqrt(rho) U, sqrt(J) W)``."""
@@ -294,7 +298,7 @@ class ContinuumModel:
             labels=r(labels, nb),
         )
 
-    def omega(self, k, warn: bool = True) -> np.ndarray:
+    def omega(self, k: ArrayLike, warn: bool = True) -> np.ndarray:
         """Angular frequencies in rad/s, ascending: ``k`` (..., 3) rad/m -> (..., nb)
         (``nb`` = 6, or 3 for the classical model).  Unstable modes come out negative
         (``-sqrt(-omega^2)``) with a :class:`ContinuumInstabilityWarning`; see
@@ -351,7 +355,7 @@ MODELS: dict[str, type[ContinuumModel]] = {
 }
 
 
-def model(name: str, crystal) -> ContinuumModel:
+def model(name: str, crystal: GranularCrystal) -> ContinuumModel:
     """Build the continuum model ``name`` ("classical", "cosserat", "enhanced",
     "second-gradient") of ``crystal`` (a GranularCrystal or ConstitutiveTensors)."""
     key = name.strip().lower() if isinstance(name, str) else name

@@ -34,11 +34,15 @@ P in N, Q, S in N (= N m / m), R, T in N m.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..contacts import contact_matrices
 from ..errors import GranphonError
+
+if TYPE_CHECKING:
+    from ..crystal import GranularCrystal
 
 __all__ = [
     "ConstitutiveTensors",
@@ -173,7 +177,7 @@ def _sums(b, K, G, eps):
     return out
 
 
-def tensors(crystal) -> ConstitutiveTensors:
+def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
     """Constitutive tensors of a :class:`~granphon.GranularCrystal` by the defining
     lattice sums (paper, eqs. ``eqC``, ``eqC2``, ``eqM``, ``eqP``, ``eqQtensorFCC``,
     ``eqStensorFCC`` and the unlabelled D, E, F, N, R, T of Sec. V).

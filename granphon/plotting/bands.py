@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import GranphonError
 from ..units import FREQUENCY_UNITS, convert_frequency
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from ..bands import BandStructure
 
 __all__ = ["frequency_axis", "plot_bands", "tick_text", "LABEL_COLORS", "UNITS"]
 
@@ -75,8 +82,8 @@ def _merged_ticks(ticks, labels):
 
 
 def plot_bands(
-    bs,
-    ax=None,
+    bs: BandStructure,
+    ax: Axes | None = None,
     unit: str = "kHz",
     omega_ref: float | None = None,
     color_by: str | None = "character",

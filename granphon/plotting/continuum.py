@@ -7,11 +7,20 @@ Frequencies are converted with :func:`granphon.plotting.bands.frequency_axis`
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import GranphonError
 from .bands import frequency_axis
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from ..bands import BandStructure
+    from ..continuum import ContinuumModel, LongWavelength
+    from ..crystal import GranularCrystal
 
 __all__ = ["overlay_models", "overlay_long_wave", "MODEL_STYLES", "long_wave_curves"]
 
@@ -25,9 +34,9 @@ MODEL_STYLES = {
 
 
 def overlay_models(
-    ax,
-    bs,
-    models,
+    ax: Axes,
+    bs: BandStructure,
+    models: Sequence[ContinuumModel],
     unit: str = "normalized",
     omega_ref: float | None = None,
     legend: bool = True,
@@ -91,7 +100,7 @@ def overlay_models(
     return handles
 
 
-def long_wave_curves(lw, q: np.ndarray, name: str = "discrete") -> np.ndarray:
+def long_wave_curves(lw: LongWavelength, q: np.ndarray, name: str = "discrete") -> np.ndarray:
     """Long-wavelength approximations ``c q`` (acoustic) and ``omega_0 (1 + beta
     (q a)^2)`` (optical) of one model in a :class:`~granphon.continuum.LongWavelength`;
     ``q`` (N,) rad/m -> (N, nb) rad/s."""
@@ -107,10 +116,10 @@ def long_wave_curves(lw, q: np.ndarray, name: str = "discrete") -> np.ndarray:
 
 
 def overlay_long_wave(
-    ax,
-    bs,
-    crystal,
-    names=("discrete",),
+    ax: Axes,
+    bs: BandStructure,
+    crystal: GranularCrystal,
+    names: Sequence[str] = ("discrete",),
     unit: str = "normalized",
     omega_ref: float | None = None,
     qa_max: float = 1.5,

@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
     from ..dos import DensityOfStates
+    from ..velocity import SlownessSurface
 
 __all__ = ["plot_dos", "plot_slowness", "SLOWNESS_KINDS"]
 
@@ -95,7 +96,7 @@ def plot_dos(
     return ax
 
 
-def plot_slowness(surface, ax=None, kind: str = "slowness"):
+def plot_slowness(surface: SlownessSurface, ax: Axes | None = None, kind: str = "slowness"):
     """Polar plot of the acoustic slowness curves (or wave surface, or speeds) in the
     plane of a :class:`granphon.velocity.SlownessSurface`.
 

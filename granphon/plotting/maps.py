@@ -8,11 +8,19 @@ converted from rad/s only here (see :func:`granphon.plotting.bands.frequency_axi
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import GranphonError
 from ..simulate.spectral import as_map
 from .bands import frequency_axis
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from ..simulate import WavePropagation
 
 __all__ = ["plot_dispersion_map", "plot_simulation", "overlay_branches", "K_UNITS"]
 
@@ -33,10 +41,10 @@ def _k_axis(k, k_unit: str, layer_spacing: float | None):
 
 
 def plot_dispersion_map(
-    k,
-    omega,
-    magnitude,
-    ax=None,
+    k: ArrayLike,
+    omega: ArrayLike,
+    magnitude: ArrayLike,
+    ax: Axes | None = None,
     unit: str = "kHz",
     k_unit: str = "rad/m",
     layer_spacing: float | None = None,
@@ -105,9 +113,9 @@ def plot_dispersion_map(
 
 
 def overlay_branches(
-    ax,
-    k,
-    omega_branches,
+    ax: Axes,
+    k: ArrayLike,
+    omega_branches: ArrayLike,
     unit: str = "kHz",
     k_unit: str = "rad/m",
     layer_spacing: float | None = None,
@@ -128,9 +136,9 @@ def overlay_branches(
 
 
 def plot_simulation(
-    result,
+    result: WavePropagation,
     component: str | None = None,
-    ax=None,
+    ax: Axes | None = None,
     unit: str = "kHz",
     k_unit: str = "rad/m",
     branches: bool = True,

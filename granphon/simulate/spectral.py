@@ -18,13 +18,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import GranphonError, check_positive
 
 __all__ = ["dispersion_map", "find_ridges", "as_map", "Ridges", "WINDOWS", "MIN_SAMPLES"]
 
 
-def as_map(k, omega, magnitude):
+def as_map(
+    k: ArrayLike, omega: ArrayLike, magnitude: ArrayLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Validate a dispersion map: ``k`` (n_k,) rad/m, ``omega`` (n_w,) rad/s and
     ``magnitude`` (n_w, n_k) as float arrays, or a :class:`GranphonError`."""
     k = np.asarray(k, float)
@@ -71,7 +74,9 @@ def _fold_power(samples: np.ndarray, window) -> np.ndarray:
     return out
 
 
-def dispersion_map(samples, layer_spacing: float, sample_dt: float, window="hann"):
+def dispersion_map(
+    samples: ArrayLike, layer_spacing: float, sample_dt: float, window: str | None = "hann"
+):
     """2D FFT magnitude of a layer-resolved signal, folded onto ``k, omega >= 0``.
 
     Parameters
@@ -173,9 +178,9 @@ class Ridges:
 
 
 def find_ridges(
-    k,
-    omega,
-    magnitude,
+    k: ArrayLike,
+    omega: ArrayLike,
+    magnitude: ArrayLike,
     threshold: float = 0.02,
     max_peaks: int = 6,
     min_separation: int = 3,
