@@ -123,8 +123,10 @@ def _null_space(d0: np.ndarray, tolerance: float) -> np.ndarray:
 class LongWaveBranches:
     """Every branch that leaves ``omega = 0`` at ``k = 0`` along one direction.
 
-    Attributes (n0 = dimension of the null space of ``D(0)``)
-    --------------------------------------------------------
+    ``n0`` is the dimension of the null space of ``D(0)``.
+
+    Attributes
+    ----------
     direction : ndarray (3,)
         Unit propagation direction (Cartesian).
     speed : ndarray (n0,)

@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -176,3 +177,12 @@ def test_public_functions_have_type_hints():
         if unhinted:
             missing.append(f"{where}.{fn.name}({', '.join(unhinted)})")
     assert missing == [], "public functions without type hints:\n" + "\n".join(missing)
+
+
+def test_api_reference_covers_every_module():
+    """Sphinx's API pages name every module of granphon (``__main__`` aside)."""
+    api = Path(__file__).resolve().parents[1] / "docs" / "api"
+    text = "\n".join(p.read_text() for p in api.glob("*.rst"))
+    documented = set(re.findall(r"^\.\. automodule:: (\S+)", text, re.M))
+    missing = sorted(m for m in MODULES if m not in documented and not m.endswith("__main__"))
+    assert missing == []
