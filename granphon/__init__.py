@@ -10,10 +10,11 @@ propagation in ordered granular materials"; its beads and crystal are
 :func:`paper_glass` and :func:`paper_crystal` (:mod:`granphon.paper`).
 """
 
-from .build import bcc, fcc, hcp, lattice, make_packing, sc
+from .build import bcc, fcc, hcp, lattice, sc
 from .contacts import HertzMindlin, LinearContact
 from .crystal import GranularCrystal
 from .errors import GranphonError
+from .packing import make_packing
 from .paper import paper_crystal, paper_glass
 from .spacegroup import symmetry
 

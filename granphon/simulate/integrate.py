@@ -7,7 +7,7 @@ on a supercell, with ``q = (u, w)`` per bead and ``M = diag(m, m, m, I, I, I)``:
 
 where ``b`` is the basis index of bead ``I`` and ``J(I, e)`` the bead its contact
 ``e`` reaches.  The blocks are the crystal's own (``crystal.onsite``,
-``crystal.offsite``, from :func:`granphon.crystal.contact_blocks`); nothing is
+``crystal.offsite``, from :func:`granphon.contacts.contact_blocks`); nothing is
 re-derived here.  Because the supercell repeats the same few 6x6 blocks on every
 bead of a basis index, the force is, per basis index, ONE gather of the neighbours'
 DOFs through a precomputed index table (n_cells, 1 + C) and ONE dense product

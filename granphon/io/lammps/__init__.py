@@ -28,7 +28,7 @@ GRANULAR package, plus ``mpich``).  See docs/lammps.md.
 The contact law maps onto ``pair_style granular`` (hooke, linear_history, sds rolling
 and twisting; table in :mod:`~granphon.io.lammps.coefficients`), checked by
 re-implementing the sub-models' kinematics against
-:func:`granphon.crystal.contact_blocks` and by LAMMPS 2025-07-22 runs whose ridges lie
+:func:`granphon.contacts.contact_blocks` and by LAMMPS 2025-07-22 runs whose ridges lie
 on granphon's branches (tests/test_lammps.py, docs/lammps.md).
 """
 
