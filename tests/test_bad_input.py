@@ -11,7 +11,10 @@ must raise a GranphonError whose message matches the regular expression ``patter
 
 from __future__ import annotations
 
+import functools
+import os
 import re
+import tempfile
 
 import numpy as np
 import pytest
@@ -79,11 +82,86 @@ SIMULATION = [
 
 
 # --- phonopy, files (granphon.io) --------------------------------------------------------
+@functools.cache
+def _files() -> str:
+    """A directory of bad structure files (shared by INTERCHANGE and CLI): an empty
+    extxyz, garbage with an extxyz and an unknown suffix, a plain extxyz of the paper's
+    FCC in metres without per-bead arrays, an existing figure and a directory."""
+    import ase.io
+
+    root = tempfile.mkdtemp(prefix="granphon-bad-input-")
+    open(os.path.join(root, "empty.extxyz"), "w").close()
+    with open(os.path.join(root, "broken.extxyz"), "w") as fh:
+        fh.write("2\nLattice=oops\nX 0 0\n")
+    with open(os.path.join(root, "junk.foo"), "w") as fh:
+        fh.write("not a structure\n")
+    with open(os.path.join(root, "exists.png"), "w") as fh:
+        fh.write("keep")
+    os.mkdir(os.path.join(root, "adir"))
+    plain = gp.fcc(A, RHO)
+    del plain.arrays["diameter"], plain.arrays["density"]
+    ase.io.write(os.path.join(root, "plain.extxyz"), plain, format="extxyz")
+    return root
+
+
+def _f(name: str) -> str:
+    return os.path.join(_files(), name)
+
+
+def _io_ase():
+    import granphon.io.ase
+
+    return granphon.io.ase
+
+
 INTERCHANGE = [
     (
         "extxyz-missing-file",
         lambda: __import__("granphon.io.ase").io.ase.read_extxyz("/nonexistent/x.extxyz"),
         r"not found|does not exist|no such file",
+    ),
+    ("extxyz-empty-file", lambda: _io_ase().read_extxyz(_f("empty.extxyz")), r"empty.*no struct"),
+    ("extxyz-is-directory", lambda: _io_ase().read_extxyz(_f("adir")), r"adir is a directory"),
+    ("extxyz-garbage", lambda: _io_ase().read_extxyz(_f("broken.extxyz")), r"cannot read.*broken"),
+    (
+        "extxyz-plain-no-diameter",
+        lambda: _io_ase().read_extxyz(_f("plain.extxyz")),
+        r"'diameter'.*make_packing",
+    ),
+    (
+        "structure-missing-file",
+        lambda: _io_ase().read_structure("/nonexistent/x.cif"),
+        r"file not found: /nonexistent/x.cif",
+    ),
+    (
+        "structure-unknown-type",
+        lambda: _io_ase().read_structure(_f("junk.foo")),
+        r"junk.foo: unknown file type.*extxyz.*cif",
+    ),
+    (
+        "structure-plain-no-density",
+        lambda: _io_ase().read_structure(_f("plain.extxyz"), diameter=A),
+        r"'density'",
+    ),
+    (
+        "structure-plain-negative-diameter",
+        lambda: _io_ase().read_structure(_f("plain.extxyz"), diameter=-A, density=RHO),
+        r"'diameter' must be positive",
+    ),
+    (
+        "extxyz-write-to-directory",
+        lambda: _io_ase().write_extxyz(gp.fcc(A, RHO), _f("adir")),
+        r"is a directory",
+    ),
+    (
+        "extxyz-write-existing",
+        lambda: _io_ase().write_extxyz(gp.fcc(A, RHO), _f("exists.png")),
+        r"force",
+    ),
+    (
+        "extxyz-write-under-a-file",
+        lambda: _io_ase().write_extxyz(gp.fcc(A, RHO), _f("junk.foo") + "/x.extxyz"),
+        r"is a file, not a directory",
     ),
 ]
 
@@ -105,8 +183,101 @@ def test_case_ids_are_unique():
 
 
 # --- the command line: non-zero exit, one paragraph, no traceback ------------------------
+#: ``{tmp}`` is the test's own directory (outputs), ``{files}`` that of :func:`_files`.
+_OUT = ["--out", "{tmp}/x.png"]
 CLI = [
-    ("cli-unknown-lattice", ["bands", "diamondx", "--out", "{tmp}/x.png"], r"lattice|file"),
+    ("cli-unknown-lattice", ["bands", "diamondx", *_OUT], r"lattice|file"),
+    (
+        "cli-unknown-lattice-lists-lattices-and-files",
+        ["bands", "diamondx", *_OUT],
+        r"fcc, hcp, bcc, sc, or give the path of a structure file",
+    ),
+    ("cli-missing-file", ["bands", "{tmp}/rs.extxyz", *_OUT], r"file not found: .*rs\.extxyz"),
+    ("cli-missing-file-no-suffix", ["bands", "{tmp}/sub/rs", *_OUT], r"file not found"),
+    ("cli-empty-extxyz", ["bands", "{files}/empty.extxyz", *_OUT], r"empty\.extxyz.*no struct"),
+    ("cli-broken-extxyz", ["bands", "{files}/broken.extxyz", *_OUT], r"cannot read .*broken"),
+    (
+        "cli-unknown-file-type",
+        ["bands", "{files}/junk.foo", *_OUT],
+        r"junk\.foo: unknown file type.*ase info --formats",
+    ),
+    ("cli-structure-is-directory", ["bands", "{files}/adir", *_OUT], r"adir is a directory"),
+    ("cli-diameter-negative", ["bands", "--diameter", "-1", *_OUT], r"--diameter.*positive"),
+    ("cli-diameter-text", ["bands", "--diameter", "2mm", *_OUT], r"--diameter.*number"),
+    ("cli-density-zero", ["bands", "--density", "0", *_OUT], r"--density.*positive"),
+    ("cli-young-nan", ["bands", "--young", "nan", *_OUT], r"--young.*finite"),
+    ("cli-poisson-0.6", ["bands", "--poisson", "0.6", *_OUT], r"--poisson.*\(-1, 0\.5\)"),
+    ("cli-poisson-inf", ["bands", "--poisson", "inf", *_OUT], r"--poisson.*finite"),
+    ("cli-normal-force-zero", ["bands", "--normal-force", "0", *_OUT], r"--normal-force"),
+    ("cli-k-n-negative", ["bands", "--k-n", "-5", *_OUT], r"--k-n.*positive"),
+    ("cli-k-s-without-k-n", ["bands", "--k-s", "1e5", *_OUT], r"--k-s needs --k-n"),
+    ("cli-g-b-rel-negative", ["bands", "--g-b-rel", "-1", *_OUT], r"--g-b-rel.*negative"),
+    ("cli-g-t-negative", ["bands", "--g-t=-1e-3", *_OUT], r"--g-t.*negative"),
+    (
+        "cli-g-b-and-g-b-rel",
+        ["bands", "--g-b", "1", "--g-b-rel", "0.1", *_OUT],
+        r"either --g-b .* or --g-b-rel",
+    ),
+    ("cli-points-zero", ["bands", "--points", "0", *_OUT], r"--points must be an integer >= 2"),
+    ("cli-points-text", ["bands", "--points", "many", *_OUT], r"--points"),
+    ("cli-path-unknown-point", ["bands", "--path", "GQ", *_OUT], r"--path: unknown special"),
+    ("cli-path-empty", ["bands", "--path", "", *_OUT], r"--path '' has no special points"),
+    ("cli-path-commas", ["bands", "--path", ",", *_OUT], r"--path.*auto"),
+    ("cli-unit-lower-case", ["bands", "--unit", "khz", *_OUT], r"--unit.*kHz"),
+    ("cli-models-unknown", ["bands", "--models", "foo", *_OUT], r"--models: unknown continuum"),
+    ("cli-models-empty", ["bands", "--models", ",", *_OUT], r"--models ',' names no"),
+    ("cli-color-by-unknown", ["bands", "--color-by", "mode", *_OUT], r"--color-by"),
+    ("cli-out-directory", ["bands", "--out", "{files}/adir"], r"--out: .*is a directory"),
+    ("cli-out-suffix", ["bands", "--out", "{tmp}/x.jpg2"], r"--out: .*\.png, \.pdf, \.svg"),
+    ("cli-out-only-suffix", ["bands", "--out", "{tmp}/.png"], r"--out: .*file name before"),
+    ("cli-out-exists", ["bands", "--out", "{files}/exists.png"], r"--out: .*pass --force"),
+    (
+        "cli-out-under-a-file",
+        ["bands", "--out", "{files}/exists.png/x.png"],
+        r"--out: .*is a file, not a directory",
+    ),
+    (
+        "cli-data-missing-directory",
+        ["bands", *_OUT, "--data", "{tmp}/nope/x.csv"],
+        r"--data: .*does not exist.*mkdir",
+    ),
+    ("cli-data-suffix", ["bands", *_OUT, "--data", "{tmp}/x.txt"], r"--data: .*\.csv, \.json"),
+    ("cli-dos-mesh-zero", ["dos", "--mesh", "0", *_OUT], r"--mesh values must be at least 1"),
+    ("cli-dos-mesh-two", ["dos", "--mesh", "2", "2", *_OUT], r"--mesh takes one or three"),
+    ("cli-dos-sigma-negative", ["dos", "--sigma", "-1", *_OUT], r"--sigma.*\(Hz\).*positive"),
+    ("cli-dos-points-zero", ["dos", "--mesh", "2", "--points", "0", *_OUT], r"--points"),
+    (
+        "cli-dos-slowness-directory",
+        ["dos", "--mesh", "2", *_OUT, "--slowness", "{files}/adir"],
+        r"--slowness: .*directory",
+    ),
+    ("cli-lw-direction-zero", ["long-wavelength", "--direction", "0,0,0"], r"--direction.*zero"),
+    ("cli-lw-direction-two", ["long-wavelength", "--direction", "1,2"], r"--direction.*1,1,1"),
+    ("cli-lw-direction-text", ["long-wavelength", "--direction", "x"], r"--direction.*number"),
+    ("cli-lw-ka-max-nan", ["long-wavelength", "--ka-max", "nan"], r"--ka-max.*finite"),
+    ("cli-lw-models-unknown", ["long-wavelength", "--models", "foo"], r"--models: unknown"),
+    ("cli-lw-models-empty", ["long-wavelength", "--models", ","], r"--models.*cosserat"),
+    ("cli-sim-layers-1", ["simulate", "--layers", "1", *_OUT], r"--layers must be.*>= 4"),
+    ("cli-sim-samples-3", ["simulate", "--samples", "3", *_OUT], r"--samples = 3 is too few"),
+    ("cli-sim-excitation-Q", ["simulate", "--excitation", "Q", *_OUT], r"--excitation.*'L'"),
+    ("cli-sim-sample-dt-zero", ["simulate", "--sample-dt", "0", *_OUT], r"--sample-dt.*\(s\)"),
+    ("cli-sim-dt-negative", ["simulate", "--dt=-1e-7", *_OUT], r"--dt.*positive"),
+    ("cli-sim-amplitude-zero", ["simulate", "--amplitude", "0", *_OUT], r"--amplitude.*m/s"),
+    (
+        "cli-sim-cross-section-zero",
+        ["simulate", "--cross-section", "0", "4", *_OUT],
+        r"--cross-section must be two positive",
+    ),
+    ("cli-sim-direction-zero", ["simulate", "--direction", "0", "0", "0", *_OUT], r"--direction"),
+    (
+        "cli-sim-nonlinear-with-k-n",
+        ["simulate", "--nonlinear", "--k-n", "1e5", *_OUT],
+        r"--nonlinear uses .*drop --k-n",
+    ),
+    ("cli-sim-data-suffix", ["simulate", *_OUT, "--data", "{tmp}/x.csv"], r"--data: .*\.npz"),
+    ("cli-figures-out-a-file", ["figures", "--out", "{files}/exists.png"], r"--out .* is a file"),
+    ("cli-figures-out-missing", ["figures", "--out", "{tmp}/nope"], r"--out .*mkdir -p"),
+    ("cli-unknown-option", ["bands", "--diamter", "1e-3", *_OUT], r"unrecognized.*--diamter"),
 ]
 
 
@@ -114,7 +285,7 @@ CLI = [
 def test_cli_bad_input_exits_with_one_paragraph(argv, pattern, tmp_path, capsys):
     from granphon.cli import main
 
-    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    argv = [a.replace("{tmp}", str(tmp_path)).replace("{files}", _files()) for a in argv]
     try:
         code = main(argv)
     except SystemExit as exc:  # argparse's own usage errors
@@ -124,6 +295,11 @@ def test_cli_bad_input_exits_with_one_paragraph(argv, pattern, tmp_path, capsys)
     assert "Traceback" not in err
     assert re.search(pattern, err, re.IGNORECASE), err
     assert "\n\n" not in err.strip()
+
+
+def test_cli_case_ids_are_unique():
+    ids = [c[0] for c in CLI]
+    assert len(ids) == len(set(ids))
 
 
 # --- valid edge cases: the right answer ---------------------------------------------------

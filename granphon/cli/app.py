@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 from collections.abc import Iterator, Sequence
 
@@ -36,6 +37,11 @@ def build_parser() -> argparse.ArgumentParser:
         "continuum models and wave-propagation simulations. SI units throughout.",
     )
     parser.add_argument("--version", action="version", version=f"granphon {__version__}")
+    parser.add_argument(
+        "--debug",
+        action="store_true",
+        help="show the Python traceback of an error instead of a one-paragraph message",
+    )
     sub = parser.add_subparsers(dest="command", metavar="command")
     for cmd in _commands():
         p = sub.add_parser(
@@ -45,6 +51,9 @@ def build_parser() -> argparse.ArgumentParser:
             formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         )
         cmd.add_arguments(p)
+        p.add_argument(  # also after the subcommand; SUPPRESS keeps a global --debug
+            "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+        )
         p.set_defaults(_run=cmd.run)
     return parser
 
@@ -60,6 +69,92 @@ def _file_backend() -> None:
     matplotlib.use("Agg")
 
 
+#: The leading parameter name of an API message (``"npoints must be ..."``) and the
+#: command-line option it comes from.  Options checked at parsing time (the floats,
+#: see :mod:`granphon.cli.options`) never reach the API with a bad value.
+API_NAMES = {
+    "npoints": "--points",
+    "n_layers": "--layers",
+    "n_samples": "--samples",
+    "cross_section": "--cross-section",
+    "mesh numbers": "--mesh values",
+    "mesh": "--mesh",
+    "direction": "--direction",
+    "poisson": "--poisson",
+    "diameter": "--diameter",
+    "density": "--density",
+    "dynamic_range": "--dynamic-range",
+    "ka_max": "--ka-max",
+    "dt (s)": "--dt (s)",
+    "sample_dt (s)": "--sample-dt (s)",
+}
+
+#: The leading phrase of an API message and the option it is about: the message is
+#: shown as ``"<option>: <message>"``.
+API_TOPICS = {
+    "unknown special point": "--path",
+    "cannot parse k-path": "--path",
+    "no standard path is known": "--path",
+    "unknown continuum model": "--models",
+    "unknown excitation": "--excitation",
+}
+
+#: Python-API advice in a message and its command-line wording, as
+#: ``(regular expression, replacement)``.
+API_HINTS = [
+    (r"pass force=True \(--force on the command line\)", "pass --force"),
+    (r"force=True", "--force"),
+    (
+        r"use granphon\.make_packing\(atoms, (\w+)=\.\.\.\) or atoms\.set_array\([^)]*\)",
+        r"give --\1 on the command line",
+    ),
+    (r"\(or give explicit fractional points\)", "(or --path auto for the standard path)"),
+]
+
+
+def command_line_message(message: str) -> str:
+    """An API error message in command-line terms: the leading parameter name as its
+    option (:data:`API_NAMES`) and Python advice as options (:data:`API_HINTS`)."""
+    message = "\n".join(line for line in message.splitlines() if line.strip())
+    for name in sorted(API_NAMES, key=len, reverse=True):
+        if message.startswith(name + " "):
+            message = API_NAMES[name] + message[len(name) :]
+            break
+    for phrase, option in API_TOPICS.items():
+        if message.startswith(phrase):
+            message = f"{option}: {message}"
+    for pattern, replacement in API_HINTS:
+        message = re.sub(pattern, replacement, message)
+    return message
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the chosen subcommand: every failure becomes one paragraph on stderr."""
+    prog = f"granphon {args.command}"
+    try:
+        return args._run(args) or 0
+    except KeyboardInterrupt:
+        if args.debug:
+            raise
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+    except GranphonError as exc:
+        if args.debug:
+            raise
+        print(f"{prog}: error: {command_line_message(str(exc))}", file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001 - no traceback for a user, see --debug
+        if args.debug:
+            raise
+        text = " ".join(str(exc).split())
+        print(
+            f"{prog}: internal error ({type(exc).__name__}: {text}); please report it with "
+            "the command line; run with --debug for the traceback",
+            file=sys.stderr,
+        )
+        return 3
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``granphon`` console script and ``python -m granphon``.
 
@@ -73,18 +168,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 success, 1 no subcommand, 2 a :class:`~granphon.GranphonError`
-        (printed to stderr).
+        Exit status: 0 success, 1 no subcommand, 2 a usage error or a
+        :class:`~granphon.GranphonError` (printed to stderr in command-line terms,
+        see :func:`command_line_message`), 3 an internal error (one paragraph; the
+        traceback with ``--debug``), 130 interrupted (Ctrl-C).
     """
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version (0) or a usage error (2), printed
+        return exc.code if isinstance(exc.code, int) else int(exc.code is not None)
     if not getattr(args, "_run", None):
         parser.print_help()
         return 1
     if argv is None:
         _file_backend()
-    try:
-        return args._run(args) or 0
-    except GranphonError as exc:
-        print(f"granphon {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+    return _run(args)

@@ -11,7 +11,9 @@ from .common import (
     add_output_arguments,
     add_unit_argument,
     check_outputs,
+    contact_summary,
     crystal_from_args,
+    model_names,
 )
 
 if TYPE_CHECKING:
@@ -72,29 +74,29 @@ class Command:
         import matplotlib.pyplot as plt
 
         from granphon.bands import DEFAULT_PATHS
+        from granphon.errors import GranphonError
         from granphon.plotting import plot_bands, save_figure
 
         check_outputs(args, ("csv", "json"))
+        if args.path is not None and not args.path.strip(" ,"):
+            raise GranphonError(
+                f"--path {args.path!r} has no special points: give e.g. --path GX or "
+                "--path GXWKGLUWLK, or --path auto for the lattice's standard path"
+            )
+        names = model_names(args.models)
         crystal = crystal_from_args(args)
         path = args.path or DEFAULT_PATHS.get(args.lattice.lower(), "auto")
         bs = crystal.band_structure(path, args.points)
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         color_by = None if args.color_by == "none" else args.color_by
         plot_bands(bs, ax, unit=args.unit, color_by=color_by)
-        names = "cosserat,enhanced" if args.models is None else args.models
-        names = [] if names.strip().lower() in ("", "none") else names.split(",")
         if names:
             from granphon.continuum import model
             from granphon.plotting.continuum import overlay_models
 
-            models = [model(n.strip(), crystal) for n in names]
+            models = [model(n, crystal) for n in names]
             overlay_models(ax, bs, models, unit=args.unit, omega_ref=bs.omega_ref)
-        c = crystal.contact
-        ax.set_title(
-            f"{args.lattice}: $k_n$ = {c.k_n:.4g} N/m, $k_s$ = {c.k_s:.4g} N/m, "
-            f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad",
-            fontsize="small",
-        )
+        ax.set_title(f"{args.lattice}: {contact_summary(crystal)}", fontsize="small")
         save_figure(fig, args.out)
         print(f"wrote {args.out}")
         if args.data:

@@ -6,15 +6,13 @@ from __future__ import annotations
 import argparse
 import os
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
 
 from .. import paper
 from ..io.output import check_output_path
 from ..io.output import check_output_path as check_output
 from ..units import FREQUENCY_UNITS
-
-if TYPE_CHECKING:
-    from ..crystal import GranularCrystal
+from .crystal import contact_summary, crystal_from_args
+from .options import finite, nonnegative, positive
 
 __all__ = [
     "FIGURE_SUFFIXES",
@@ -22,7 +20,10 @@ __all__ = [
     "add_crystal_arguments",
     "add_output_arguments",
     "check_outputs",
+    "check_option_output",
     "crystal_from_args",
+    "contact_summary",
+    "model_names",
     "check_output",
     "save_figure",
 ]
@@ -34,13 +35,23 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
         "lattice",
         nargs="?",
         default=default_lattice,
-        help="packing: fcc, hcp, bcc, sc, or a structure file readable by ase.io.read "
-        "(positions in m; per-bead arrays 'diameter'/'density' if present)",
+        help="packing: fcc, hcp, bcc, sc, or a structure file in any format ase.io.read "
+        "reads (.extxyz, .cif, POSCAR, ...; positions in m; its per-bead arrays "
+        "'diameter'/'density' if present, else --diameter/--density; write ./fcc for a "
+        "file named like a lattice)",
     )
     g = parser.add_argument_group("beads")
-    g.add_argument("--diameter", type=float, default=paper.DIAMETER, help="bead diameter a (m)")
     g.add_argument(
-        "--density", type=float, default=paper.DENSITY, help="bead density rho_b (kg/m^3)"
+        "--diameter",
+        type=positive("m"),
+        default=paper.DIAMETER,
+        help="bead diameter a (m), for a lattice and for beads a file does not size",
+    )
+    g.add_argument(
+        "--density",
+        type=positive("kg/m^3"),
+        default=paper.DENSITY,
+        help="bead density rho_b (kg/m^3), for a lattice and for beads a file does not give",
     )
     g.add_argument(
         "--orientation",
@@ -51,87 +62,76 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
     )
     c = parser.add_argument_group(
         "contact law",
-        "Hertz-Mindlin linearised from the material (default: the paper's glass beads), or "
-        "explicit k_n/k_s. Rolling/twisting stiffness g_b/g_t in N m/rad, or relative to "
-        "k_n a^2 and k_s a^2 (paper: --g-b-rel 0.1 --g-t-rel 0.1 is G_B = K_N a^2/10, "
-        "G_T = K_S a^2/10).",
+        "Hertz-Mindlin from the material (default: the paper's glass beads), linearised for "
+        "each contact at its pair's effective radius (beads of unequal size get their own "
+        "k_n, k_s), or explicit k_n/k_s for every contact. Rolling/twisting stiffness "
+        "g_b/g_t in N m/rad, or relative to each contact's own k_n a^2 and k_s a^2 with a "
+        "= r_i + r_j (the bead diameter for equal beads; paper: --g-b-rel 0.1 --g-t-rel "
+        "0.1 is G_B = K_N a^2/10, G_T = K_S a^2/10).",
     )
-    c.add_argument("--young", type=float, default=paper.YOUNG, help="Young's modulus E (Pa)")
     c.add_argument(
-        "--poisson", type=float, default=paper.POISSON, help="Poisson's ratio nu, in (-1, 0.5)"
+        "--young", type=positive("Pa"), default=paper.YOUNG, help="Young's modulus E (Pa)"
+    )
+    c.add_argument(
+        "--poisson",
+        type=finite(),
+        default=paper.POISSON,
+        help="Poisson's ratio nu, in (-1, 0.5)",
     )
     c.add_argument(
         "--normal-force",
         dest="static_force",
-        type=float,
+        type=positive("N"),
         default=paper.STATIC_FORCE,
         help="static normal contact force F_N^0 (N)",
     )
     c.add_argument(
-        "--k-n", type=float, default=None, help="normal stiffness k_n (N/m); overrides the material"
+        "--k-n",
+        type=positive("N/m"),
+        default=None,
+        help="normal stiffness k_n (N/m) of every contact; overrides the material",
     )
     c.add_argument(
         "--k-s",
-        type=float,
+        type=nonnegative("N/m"),
         default=None,
         help="sliding stiffness k_s (N/m); default 2(1-nu)/(2-nu) k_n",
     )
-    c.add_argument("--g-b", type=float, default=None, help="rolling stiffness g_b (N m/rad)")
-    c.add_argument("--g-t", type=float, default=None, help="twisting stiffness g_t (N m/rad)")
+    c.add_argument(
+        "--g-b", type=nonnegative("N m/rad"), default=None, help="rolling stiffness g_b (N m/rad)"
+    )
+    c.add_argument(
+        "--g-t", type=nonnegative("N m/rad"), default=None, help="twisting stiffness g_t (N m/rad)"
+    )
     c.add_argument(
         "--g-b-rel",
-        type=float,
+        type=nonnegative(),
         default=None,
-        help="rolling stiffness in units of k_n a^2 (dimensionless)",
+        help="rolling stiffness in units of each contact's k_n a^2 (dimensionless)",
     )
     c.add_argument(
         "--g-t-rel",
-        type=float,
+        type=nonnegative(),
         default=None,
-        help="twisting stiffness in units of k_s a^2 (dimensionless)",
+        help="twisting stiffness in units of each contact's k_s a^2 (dimensionless)",
     )
 
 
-def crystal_from_args(args: argparse.Namespace) -> GranularCrystal:
-    """Build the :class:`~granphon.GranularCrystal` the options describe."""
-    from granphon import GranularCrystal, HertzMindlin, LinearContact
-    from granphon.build import lattice, make_packing
-    from granphon.errors import GranphonError
+def model_names(text: str | None, none: bool = True) -> list[str]:
+    """The continuum models of ``--models`` (comma-separated; ``None`` the default
+    cosserat,enhanced; ``none`` no model when ``none`` allows it).  Unknown names are
+    refused by :func:`granphon.continuum.model` when the models are built."""
+    from ..errors import GranphonError
 
-    name = args.lattice
-    if os.path.exists(name):
-        if name.lower().endswith((".extxyz", ".xyz")):
-            from granphon.io.ase import read_extxyz  # granphon's own extxyz keeps units
-
-            atoms = read_extxyz(name)
-        else:
-            import ase.io
-
-            atoms = ase.io.read(name)
-        atoms = make_packing(
-            atoms,
-            diameter=None if "diameter" in atoms.arrays else args.diameter,
-            density=None if "density" in atoms.arrays else args.density,
-        )
-    else:
-        kwargs = {"orientation": args.orientation} if name.lower() == "fcc" else {}
-        atoms = lattice(name, args.diameter, args.density, **kwargs)
-    a = args.diameter
-    hertz = HertzMindlin(args.young, args.poisson, args.static_force)
-    if args.k_n is None:
-        if args.k_s is not None:
-            raise GranphonError("--k-s needs --k-n as well (or neither, to use the material)")
-        base = hertz.linearize(a)
-    else:
-        k_s = hertz.shear_ratio * args.k_n if args.k_s is None else args.k_s
-        base = LinearContact(args.k_n, k_s)
-    if args.g_b is not None and args.g_b_rel is not None:
-        raise GranphonError("give either --g-b (N m/rad) or --g-b-rel (units of k_n a^2), not both")
-    if args.g_t is not None and args.g_t_rel is not None:
-        raise GranphonError("give either --g-t (N m/rad) or --g-t-rel (units of k_s a^2), not both")
-    g_b = args.g_b if args.g_b is not None else (args.g_b_rel or 0.0) * base.k_n * a**2
-    g_t = args.g_t if args.g_t is not None else (args.g_t_rel or 0.0) * base.k_s * a**2
-    return GranularCrystal(atoms, LinearContact(base.k_n, base.k_s, g_b, g_t))
+    if text is None:
+        return ["cosserat", "enhanced"]
+    if none and text.strip().lower() == "none":
+        return []
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        fix = "e.g. --models cosserat,enhanced" + (" or --models none" if none else "")
+        raise GranphonError(f"--models {text!r} names no continuum model: give {fix}")
+    return names
 
 
 #: File formats of a figure (matplotlib picks the format from the suffix).
@@ -154,11 +154,28 @@ def add_output_arguments(group, out_default: str, data_help: str) -> None:
     )
 
 
+def check_option_output(
+    option: str, path: str, force: bool, suffixes: Iterable[str] | None = None
+) -> None:
+    """:func:`granphon.io.check_output_path` for the file of ``option`` (``"--out"``):
+    its message starts with the option."""
+    from ..errors import GranphonError
+
+    try:
+        check_output_path(path, force, suffixes)
+    except GranphonError as exc:
+        raise GranphonError(f"{option}: {exc}") from None
+
+
 def check_outputs(args: argparse.Namespace, data_suffixes: Iterable[str]) -> None:
     """Check ``args.out`` and ``args.data`` (see :func:`add_output_arguments`) before work."""
-    check_output_path(args.out, args.overwrite, FIGURE_SUFFIXES)
+    check_option_output("--out", args.out, args.overwrite, FIGURE_SUFFIXES)
     if args.data:
-        check_output_path(args.data, args.overwrite, data_suffixes)
+        check_option_output("--data", args.data, args.overwrite, data_suffixes)
+        if os.path.abspath(args.data) == os.path.abspath(args.out):
+            from ..errors import GranphonError
+
+            raise GranphonError(f"--data and --out name the same file {args.out!r}: give two")
 
 
 def save_figure(fig, path: str) -> None:

@@ -9,9 +9,12 @@ from .common import (
     add_crystal_arguments,
     add_output_arguments,
     add_unit_argument,
+    check_option_output,
     check_outputs,
+    contact_summary,
     crystal_from_args,
 )
+from .options import positive
 
 __all__ = ["Command"]
 
@@ -39,7 +42,7 @@ class Command:
         )
         p.add_argument(
             "--sigma",
-            type=float,
+            type=positive("Hz"),
             default=None,
             help="Gaussian width in Hz (default: 1/100 of the highest frequency)",
         )
@@ -83,13 +86,12 @@ class Command:
 
         from granphon.dos import density_of_states
         from granphon.errors import GranphonError
-        from granphon.io.output import check_output_path
         from granphon.plotting import plot_dos, plot_slowness, save_figure
         from granphon.units import frequency_factor
 
         check_outputs(args, ("csv",))
         if args.slowness:
-            check_output_path(args.slowness, args.overwrite, FIGURE_SUFFIXES)
+            check_option_output("--slowness", args.slowness, args.overwrite, FIGURE_SUFFIXES)
         if len(args.mesh) not in (1, 3):
             raise GranphonError(f"--mesh takes one or three integers, got {args.mesh}")
         mesh = args.mesh * 3 if len(args.mesh) == 1 else args.mesh
@@ -111,11 +113,8 @@ class Command:
             omega_ref = crystal.band_structure(path, 100).omega_ref
         fig, ax = plt.subplots(figsize=(6.4, 4.0))
         plot_dos(dos, ax, unit=args.unit, omega_ref=omega_ref)
-        c = crystal.contact
         ax.set_title(
-            f"{args.lattice}: $k_n$ = {c.k_n:.4g} N/m, $k_s$ = {c.k_s:.4g} N/m, "
-            f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad "
-            f"({dos.n_irreducible} irreducible k)",
+            f"{args.lattice}: {contact_summary(crystal)} ({dos.n_irreducible} irreducible k)",
             fontsize="small",
         )
         save_figure(fig, args.out)

@@ -36,8 +36,16 @@ class Command:
 
     @staticmethod
     def run(args: argparse.Namespace) -> int:
+        import os
+
+        from granphon.errors import GranphonError
         from granphon.figures import make_all
 
+        if not os.path.isdir(args.out):
+            what = "is a file" if os.path.exists(args.out) else "does not exist"
+            raise GranphonError(
+                f"--out {args.out!r} {what}: give an existing directory (mkdir -p {args.out})"
+            )
         paths = make_all(args.out, force=args.force, simulation=not args.no_simulation)
         for p in paths:
             print(f"wrote {p}")

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_crystal_arguments, crystal_from_args
+from .common import add_crystal_arguments, contact_summary, crystal_from_args, model_names
+from .options import positive, vector3
 
 __all__ = ["Command"]
 
@@ -27,6 +28,7 @@ class Command:
         g.add_argument(
             "--direction",
             default="1,0,0",
+            type=vector3,
             help="Cartesian propagation direction, e.g. 1,0,0 or 1,1,1 (any length)",
         )
         g.add_argument(
@@ -36,7 +38,7 @@ class Command:
         )
         g.add_argument(
             "--ka-max",
-            type=float,
+            type=positive(),
             default=0.04,
             help="largest sampled k a (dimensionless) of the fits",
         )
@@ -47,13 +49,12 @@ class Command:
         from granphon.continuum import long_wavelength
 
         crystal = crystal_from_args(args)
-        names = [n.strip() for n in args.models.split(",") if n.strip()]
+        names = model_names(args.models, none=False)
         lw = long_wavelength(crystal, args.direction, models=names, ka_max=args.ka_max)
-        c = crystal.contact
         d = ", ".join(f"{x:.4g}" for x in lw.direction)
         print(
-            f"# {args.lattice}, direction ({d}), a = {lw.diameter:.4g} m, k_n = {c.k_n:.5g} "
-            f"N/m, k_s = {c.k_s:.5g} N/m, g_b = {c.g_b:.4g}, g_t = {c.g_t:.4g} N m/rad"
+            f"# {args.lattice}, direction ({d}), a = {lw.diameter:.4g} m, "
+            + contact_summary(crystal, tex=False)
         )
         print(lw.table("markdown" if args.markdown else "text"))
         return 0

@@ -9,8 +9,11 @@ from .common import (
     add_output_arguments,
     add_unit_argument,
     check_outputs,
+    contact_summary,
     crystal_from_args,
 )
+from .crystal import hertz_law
+from .options import finite, positive
 
 __all__ = ["Command"]
 
@@ -51,16 +54,18 @@ class Command:
             help="repetitions of the two in-plane lattice vectors",
         )
         s.add_argument("--samples", type=int, default=2048, help="number of time samples")
-        s.add_argument("--sample-dt", type=float, default=1e-6, help="sampling interval (s)")
+        s.add_argument(
+            "--sample-dt", type=positive("s"), default=1e-6, help="sampling interval (s)"
+        )
         s.add_argument(
             "--dt",
-            type=float,
+            type=positive("s"),
             default=None,
             help="integration step (s); default: chosen from the highest frequency",
         )
         s.add_argument(
             "--direction",
-            type=float,
+            type=finite(),
             nargs=3,
             default=(1.0, 0.0, 0.0),
             metavar=("X", "Y", "Z"),
@@ -68,7 +73,7 @@ class Command:
         )
         s.add_argument(
             "--amplitude",
-            type=float,
+            type=positive("m/s"),
             default=1e-5,
             help="kick velocity (m/s); matters only with --nonlinear",
         )
@@ -93,7 +98,10 @@ class Command:
             help="wave-number axis: rad/m or k d / pi (d the layer spacing)",
         )
         o.add_argument(
-            "--dynamic-range", type=float, default=4.0, help="decades of FFT magnitude shown"
+            "--dynamic-range",
+            type=positive("decades"),
+            default=4.0,
+            help="decades of FFT magnitude shown",
         )
         add_output_arguments(
             o, "map.png", "also write the map as .npz (k in rad/m, omega in rad/s, magnitude)"
@@ -105,16 +113,12 @@ class Command:
         import matplotlib.pyplot as plt
         import numpy as np
 
-        from granphon import HertzMindlin
         from granphon.plotting import plot_simulation, save_figure
         from granphon.simulate import wave_propagation
 
         check_outputs(args, ("npz",))
         crystal = crystal_from_args(args)
-        nonlinear = False
-        if args.nonlinear:
-            c = crystal.contact
-            nonlinear = HertzMindlin(args.young, args.poisson, args.static_force, c.g_b, c.g_t)
+        nonlinear = hertz_law(crystal) if args.nonlinear else False
         res = wave_propagation(
             crystal,
             args.excitation,
@@ -129,10 +133,9 @@ class Command:
             progress=False if args.no_progress else None,
         )
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
-        c = crystal.contact
         title = (
             f"{args.lattice}, {args.excitation} kick: {res.supercell.n_beads} beads, "
-            f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad"
+            + contact_summary(crystal, ("g_b", "g_t"))
             + (", Hertz" if res.nonlinear else "")
         )
         plot_simulation(

@@ -15,13 +15,23 @@ are read as metres.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from ..build import length_scale, validate_packing
+from ..build import length_scale, make_packing, validate_packing
 from ..errors import GranphonError
 from .output import check_output_path
 
-__all__ = ["write_extxyz", "read_extxyz", "LENGTH_UNIT_KEY"]
+if TYPE_CHECKING:
+    from ase import Atoms
+
+PathLike = str | os.PathLike
+
+__all__ = ["write_extxyz", "read_extxyz", "read_structure", "LENGTH_UNIT_KEY"]
 
 #: Key of ``atoms.info`` (and of the extxyz comment line) holding the length unit in m.
 LENGTH_UNIT_KEY = "granphon_length_unit"
@@ -30,7 +40,7 @@ LENGTH_UNIT_KEY = "granphon_length_unit"
 LENGTH_ARRAYS = ("diameter",)
 
 
-def write_extxyz(atoms, filename, force: bool = False) -> None:
+def write_extxyz(atoms: Atoms | Sequence[Atoms], filename: PathLike, force: bool = False) -> None:
     """Write a packing (or a list of packings) as extended XYZ.
 
     Parameters
@@ -69,7 +79,50 @@ def write_extxyz(atoms, filename, force: bool = False) -> None:
     ase.io.write(str(path), out, format="extxyz")
 
 
-def read_extxyz(filename, index=None):
+def _read_images(filename: PathLike, index, format: str | None) -> tuple[list, bool]:
+    """The images ``ase.io.read`` finds in ``filename`` (lengths of granphon's extxyz
+    scaled back to metres), not yet validated, and whether ``index`` picked a single
+    one; a :class:`GranphonError` naming the file when it is missing, unreadable or
+    empty."""
+    import ase.io
+    from ase.io.formats import UnknownFileTypeError
+
+    name = str(filename)
+    if not Path(name).exists():
+        raise GranphonError(f"file not found: {name} (no such file or directory)")
+    if Path(name).is_dir():
+        raise GranphonError(f"{name} is a directory: give a structure file")
+    try:
+        images = ase.io.read(name, index=":" if index is None else index, format=format)
+    except UnknownFileTypeError:
+        raise GranphonError(
+            f"cannot read {name}: unknown file type; give a structure file that ase.io.read "
+            "understands, named by its format (e.g. .extxyz, .xyz, .cif, POSCAR or .vasp, "
+            ".pdb; the list: ase info --formats)"
+        ) from None
+    except Exception as exc:  # noqa: BLE001 - ASE's parsers raise many types
+        text = " ".join(str(exc).split()) or type(exc).__name__
+        raise GranphonError(
+            f"cannot read {name} as {format or 'a structure file'}: {text}; check that the "
+            "file is complete and in the format its name says"
+        ) from None
+    single = not isinstance(images, list)
+    images = [images] if single else images
+    if not images:
+        raise GranphonError(f"{name} holds no structure (an empty file?): give a packing")
+    for a in images:
+        unit = float(a.info.pop(LENGTH_UNIT_KEY, 1.0))
+        if unit != 1.0:
+            a.set_cell(np.asarray(a.cell) * unit, scale_atoms=False)
+            a.set_positions(a.get_positions() * unit)
+            for arr in LENGTH_ARRAYS:
+                if arr in a.arrays:
+                    a.set_array(arr, a.arrays[arr] * unit)
+        a.calc = None
+    return images, single
+
+
+def read_extxyz(filename: PathLike, index: int | slice | str | None = None):
     """Read packings written by :func:`write_extxyz` (or plain extxyz in metres).
 
     Parameters
@@ -86,31 +139,45 @@ def read_extxyz(filename, index=None):
     Raises
     ------
     GranphonError
-        Missing file, unreadable file, or a structure that is not a packing (no
+        Missing, unreadable or empty file, or a structure that is not a packing (no
         ``diameter``/``density``: add them with :func:`granphon.make_packing`).
     """
-    import ase.io
-
-    try:
-        images = ase.io.read(str(filename), index=":" if index is None else index, format="extxyz")
-    except FileNotFoundError:
-        raise GranphonError(f"no such file: {str(filename)!r}") from None
-    except Exception as exc:  # noqa: BLE001 - ASE's parser raises many types
-        raise GranphonError(f"cannot read {str(filename)!r} as extxyz: {exc}") from None
-    single = not isinstance(images, list)
-    images = [images] if single else images
-    out = []
+    images, single = _read_images(filename, index, "extxyz")
     for a in images:
-        unit = float(a.info.pop(LENGTH_UNIT_KEY, 1.0))
-        if unit != 1.0:
-            a.set_cell(np.asarray(a.cell) * unit, scale_atoms=False)
-            a.set_positions(a.get_positions() * unit)
-            for name in LENGTH_ARRAYS:
-                if name in a.arrays:
-                    a.set_array(name, a.arrays[name] * unit)
-        a.calc = None
         validate_packing(a)
-        out.append(a)
     if index is None:
-        return out[-1]
-    return out[0] if single else out
+        return images[-1]
+    return images[0] if single else images
+
+
+def read_structure(filename: PathLike, diameter: float | None = None, density: float | None = None):
+    """Read a packing from any structure file ``ase.io.read`` understands.
+
+    The format follows the file name or content (``.extxyz`` and ``.xyz`` as
+    :func:`read_extxyz`, so granphon's own files keep their units).  Positions and cell
+    are in metres; per-bead ``diameter``/``density`` arrays of the file are kept, and
+    ``diameter`` (m) / ``density`` (kg/m^3) fill in those the file lacks.
+
+    Parameters
+    ----------
+    filename : str or path
+    diameter, density : float, optional
+        For files without the per-bead arrays.
+
+    Returns
+    -------
+    ase.Atoms
+        The last image of the file, as a validated packing.
+
+    Raises
+    ------
+    GranphonError
+        Missing, unreadable or empty file, unknown format, or no diameter/density.
+    """
+    fmt = "extxyz" if str(filename).lower().endswith((".extxyz", ".xyz")) else None
+    atoms = _read_images(filename, None, fmt)[0][-1]
+    return make_packing(
+        atoms,
+        diameter=None if "diameter" in atoms.arrays else diameter,
+        density=None if "density" in atoms.arrays else density,
+    )

@@ -39,6 +39,11 @@ def _normalized_suffixes(suffixes: str | Iterable[str] | None) -> tuple[str, ...
 
 def _check_one(path: Path, suffixes: tuple[str, ...] | None) -> None:
     parent = path.parent if str(path.parent) else Path(".")
+    if parent.exists() and not parent.is_dir():
+        raise GranphonError(
+            f"cannot write {str(path)!r}: {str(parent)!r} is a file, not a directory; "
+            "choose another location"
+        )
     if not parent.is_dir():
         raise GranphonError(
             f"cannot write {str(path)!r}: directory {str(parent)!r} does not exist; create it "
@@ -46,6 +51,10 @@ def _check_one(path: Path, suffixes: tuple[str, ...] | None) -> None:
         )
     if path.is_dir():
         raise GranphonError(f"cannot write {str(path)!r}: it is a directory; give a file name")
+    if suffixes is not None and path.name.lower() in suffixes:
+        raise GranphonError(
+            f"cannot write {str(path)!r}: give a file name before the suffix, e.g. 'out{path.name}'"
+        )
     if suffixes is not None and path.suffix.lower() not in suffixes:
         raise GranphonError(
             f"cannot write {str(path)!r}: the file name must end with one of {', '.join(suffixes)}"
