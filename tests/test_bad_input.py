@@ -101,6 +101,15 @@ def _files() -> str:
     plain = gp.fcc(A, RHO)
     del plain.arrays["diameter"], plain.arrays["density"]
     ase.io.write(os.path.join(root, "plain.extxyz"), plain, format="extxyz")
+    angstrom = plain.copy()
+    angstrom.set_cell(np.asarray(plain.cell) * 1e3 * 3.6, scale_atoms=True)  # 3.6 "m" cube
+    ase.io.write(os.path.join(root, "angstrom.cif"), angstrom)
+    slab = gp.fcc(A, RHO)
+    slab.pbc = [True, True, False]
+    ase.io.write(os.path.join(root, "slab.extxyz"), slab, format="extxyz")
+    overlap = gp.fcc(A, RHO)
+    overlap.arrays["diameter"][:] = 1.1 * A
+    ase.io.write(os.path.join(root, "overlap.extxyz"), overlap, format="extxyz")
     return root
 
 
@@ -202,6 +211,22 @@ CLI = [
         r"junk\.foo: unknown file type.*ase info --formats",
     ),
     ("cli-structure-is-directory", ["bands", "{files}/adir", *_OUT], r"adir is a directory"),
+    (
+        "cli-angstrom-cif-says-metres",
+        ["bands", "{files}/angstrom.cif", *_OUT],
+        r"raise --tolerance; in .*angstrom.cif the closest bead centres are .* m apart.*metres",
+    ),
+    (
+        "cli-file-not-periodic",
+        ["bands", "{files}/slab.extxyz", *_OUT],
+        r"periodic in all three directions: give the file a full 3x3 periodic cell",
+    ),
+    (
+        "cli-overlapping-beads",
+        ["bands", "{files}/overlap.extxyz", *_OUT],
+        r"overlap.*raise --tolerance",
+    ),
+    ("cli-tolerance-0.7", ["bands", "--tolerance", "0.7", *_OUT], r"--tolerance must be in"),
     ("cli-diameter-negative", ["bands", "--diameter", "-1", *_OUT], r"--diameter.*positive"),
     ("cli-diameter-text", ["bands", "--diameter", "2mm", *_OUT], r"--diameter.*number"),
     ("cli-density-zero", ["bands", "--density", "0", *_OUT], r"--density.*positive"),
@@ -222,6 +247,7 @@ CLI = [
     ("cli-points-text", ["bands", "--points", "many", *_OUT], r"--points"),
     ("cli-path-unknown-point", ["bands", "--path", "GQ", *_OUT], r"--path: unknown special"),
     ("cli-path-empty", ["bands", "--path", "", *_OUT], r"--path '' has no special points"),
+    ("cli-path-single-point", ["bands", "--path", "G", *_OUT], r"path.*(point|distance)"),
     ("cli-path-commas", ["bands", "--path", ",", *_OUT], r"--path.*auto"),
     ("cli-unit-lower-case", ["bands", "--unit", "khz", *_OUT], r"--unit.*kHz"),
     ("cli-models-unknown", ["bands", "--models", "foo", *_OUT], r"--models: unknown continuum"),

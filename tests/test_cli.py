@@ -252,3 +252,26 @@ def test_cif_without_arrays_still_works(tmp_path):
     ase.io.write(tmp_path / "p.cif", plain)
     f = _gamma_hz(tmp_path, ["bands", str(tmp_path / "p.cif")])
     assert np.count_nonzero(f < 1.0) == 3 and f.max() > 1e3
+
+
+def test_title_gives_the_range_of_per_contact_stiffness(tmp_path, monkeypatch):
+    """2 mm beads touching along y, z and 1 mm beads along x: two Hertz stiffnesses,
+    k_n = (6 F E*^2 R*)^(1/3) with R* = 0.5 mm and 1/3 mm, shown as a range."""
+    from ase import Atoms
+
+    import granphon.plotting
+    from granphon.io.ase import write_extxyz
+
+    cell = np.diag([3e-3, 2e-3, 2e-3])
+    atoms = Atoms("NaCl", positions=[[0, 0, 0], [1.5e-3, 0, 0]], cell=cell, pbc=True)
+    atoms = gp.make_packing(atoms, diameter=np.array([2e-3, 1e-3]), density=2000.0)
+    write_extxyz(atoms, tmp_path / "two.extxyz")
+    titles = []
+    monkeypatch.setattr(
+        granphon.plotting, "save_figure", lambda fig, path: titles.append(fig.axes[0].get_title())
+    )
+    argv = ["bands", str(tmp_path / "two.extxyz"), "--path", "GX", "--models", "none"]
+    assert main([*argv, "--out", str(tmp_path / "t.png")]) == 0
+    e_star = 69e9 / (2 * (1 - 0.3**2))
+    lo, hi = ((6 * 2e-3 * e_star**2 * r) ** (1 / 3) / 1e5 for r in (1e-3 / 3, 0.5e-3))
+    assert f"$k_n$ = {lo:.3f}-{hi:.3f} $\\times 10^{{5}}$ N/m" in titles[0]

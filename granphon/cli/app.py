@@ -85,6 +85,7 @@ API_NAMES = {
     "density": "--density",
     "dynamic_range": "--dynamic-range",
     "ka_max": "--ka-max",
+    "contact tolerance": "--tolerance",
     "dt (s)": "--dt (s)",
     "sample_dt (s)": "--sample-dt (s)",
 }
@@ -109,6 +110,11 @@ API_HINTS = [
         r"give --\1 on the command line",
     ),
     (r"\(or give explicit fractional points\)", "(or --path auto for the standard path)"),
+    (r"raise the contact tolerance", "raise --tolerance"),
+    (
+        r"set atoms\.pbc = True and give a full 3x3 cell",
+        'give the file a full 3x3 periodic cell (extxyz: Lattice="..." pbc="T T T")',
+    ),
 ]
 
 

@@ -87,6 +87,11 @@ class Command:
         crystal = crystal_from_args(args)
         path = args.path or DEFAULT_PATHS.get(args.lattice.lower(), "auto")
         bs = crystal.band_structure(path, args.points)
+        if not bs.distance[-1] > 0:
+            raise GranphonError(
+                f"--path {path!r} with --points {args.points} spans no distance in k: give at "
+                "least two special points (e.g. --path GX) and --points 10 or more"
+            )
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         color_by = None if args.color_by == "none" else args.color_by
         plot_bands(bs, ax, unit=args.unit, color_by=color_by)

@@ -54,6 +54,13 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
         help="bead density rho_b (kg/m^3), for a lattice and for beads a file does not give",
     )
     g.add_argument(
+        "--tolerance",
+        type=positive(),
+        default=1e-3,
+        help="contact detection: beads touch when their centre distance equals the sum of "
+        "radii to this relative tolerance (dimensionless, < 0.5)",
+    )
+    g.add_argument(
         "--orientation",
         default="layers",
         choices=["layers", "cubic"],

@@ -102,10 +102,33 @@ def contact_law_from_args(args: argparse.Namespace) -> ContactLaw:
 
 def crystal_from_args(args: argparse.Namespace) -> GranularCrystal:
     """Build the :class:`~granphon.GranularCrystal` the options describe."""
+    from ..build import LATTICES
     from ..crystal import GranularCrystal
 
     law = contact_law_from_args(args)
-    return GranularCrystal(packing_from_args(args), law)
+    atoms = packing_from_args(args)
+    try:
+        return GranularCrystal(atoms, law, tolerance=args.tolerance)
+    except GranphonError as exc:
+        if "touch no other bead" not in str(exc) or str(args.lattice).lower() in LATTICES:
+            raise
+        d = _closest_centres(atoms)
+        raise GranphonError(
+            f"{exc}; in {args.lattice} the closest bead centres are {d:.4g} m apart for beads "
+            f"of {float(np.max(atoms.arrays['diameter'])):.4g} m: lengths in a structure file "
+            f"are metres (scale an Angstrom file to metres first), or give --diameter {d:.4g} "
+            "for touching beads of that size"
+        ) from None
+
+
+def _closest_centres(atoms: Atoms, sample: int = 200) -> float:
+    """The smallest distance (m) between bead centres, periodic images included (of the
+    first ``sample`` beads to all others: a hint for messages, not for contacts)."""
+    pos = atoms.get_positions()
+    shifts = np.array(np.meshgrid(*[(-1, 0, 1)] * 3)).reshape(3, -1).T @ np.asarray(atoms.cell)
+    images = (pos[None, :, :] + shifts[:, None, :]).reshape(-1, 3)
+    d = np.linalg.norm(pos[:sample, None, :] - images[None, :, :], axis=-1)
+    return float(np.min(d[d > 1e-12 * np.max(d)]))
 
 
 def hertz_law(crystal: GranularCrystal) -> HertzMindlin:
