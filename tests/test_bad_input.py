@@ -226,6 +226,11 @@ CLI = [
         ["bands", "{files}/overlap.extxyz", *_OUT],
         r"overlap.*raise --tolerance",
     ),
+    (
+        "cli-orientation-not-fcc",
+        ["bands", "hcp", "--orientation", "cubic", *_OUT],
+        r"--orientation applies to the built-in fcc lattice only",
+    ),
     ("cli-tolerance-0.7", ["bands", "--tolerance", "0.7", *_OUT], r"--tolerance must be in"),
     ("cli-diameter-negative", ["bands", "--diameter", "-1", *_OUT], r"--diameter.*positive"),
     ("cli-diameter-text", ["bands", "--diameter", "2mm", *_OUT], r"--diameter.*number"),

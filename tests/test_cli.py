@@ -275,3 +275,15 @@ def test_title_gives_the_range_of_per_contact_stiffness(tmp_path, monkeypatch):
     e_star = 69e9 / (2 * (1 - 0.3**2))
     lo, hi = ((6 * 2e-3 * e_star**2 * r) ** (1 / 3) / 1e5 for r in (1e-3 / 3, 0.5e-3))
     assert f"$k_n$ = {lo:.3f}-{hi:.3f} $\\times 10^{{5}}$ N/m" in titles[0]
+
+
+def test_out_of_memory_is_a_user_error_not_an_internal_one(monkeypatch, capsys):
+    from granphon.cli import bands
+
+    def huge(args):
+        raise MemoryError
+
+    monkeypatch.setattr(bands.Command, "run", staticmethod(huge))
+    assert main(["bands"]) == 2
+    err = capsys.readouterr().err
+    assert "out of memory" in err and "--points" in err and "internal" not in err

@@ -149,6 +149,15 @@ def _run(args: argparse.Namespace) -> int:
             raise
         print(f"{prog}: error: {command_line_message(str(exc))}", file=sys.stderr)
         return 2
+    except MemoryError:
+        if args.debug:
+            raise
+        print(
+            f"{prog}: error: out of memory: make the problem smaller (fewer --points, a "
+            "coarser --mesh, fewer --layers, --samples or a smaller --cross-section)",
+            file=sys.stderr,
+        )
+        return 2
     except Exception as exc:  # noqa: BLE001 - no traceback for a user, see --debug
         if args.debug:
             raise

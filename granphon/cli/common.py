@@ -62,10 +62,10 @@ def add_crystal_arguments(parser: argparse.ArgumentParser, default_lattice: str 
     )
     g.add_argument(
         "--orientation",
-        default="layers",
+        default=None,
         choices=["layers", "cubic"],
-        help="FCC orientation: 'layers' (paper: x normal to the square layers) or "
-        "'cubic' (cube edges along x, y, z)",
+        help="FCC orientation: 'layers' (paper: x normal to the square layers; the default) "
+        "or 'cubic' (cube edges along x, y, z)",
     )
     c = parser.add_argument_group(
         "contact law",

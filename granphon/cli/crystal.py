@@ -67,8 +67,13 @@ def packing_from_args(args: argparse.Namespace) -> Atoms:
     from ..io.ase import read_structure
 
     name = str(args.lattice)
+    orientation = getattr(args, "orientation", None)
+    if orientation is not None and name.lower() != "fcc":
+        raise GranphonError(
+            f"--orientation applies to the built-in fcc lattice only, not to {name!r}: drop it"
+        )
     if name.lower() in LATTICES:
-        kwargs = {"orientation": args.orientation} if name.lower() == "fcc" else {}
+        kwargs = {"orientation": orientation or "layers"} if name.lower() == "fcc" else {}
         return lattice(name, args.diameter, args.density, **kwargs)
     if os.path.exists(name) or _looks_like_file(name):
         return read_structure(name, args.diameter, args.density)
