@@ -5,7 +5,11 @@ jump), ``"auto"`` (the lattice's standard path, from ASE's Bravais-lattice
 analysis in the user's own orientation -- unlike ``seekpath.get_path``, which
 re-orients the cell), an :class:`ase.dft.kpoints.BandPath`, or explicit points
 ``[("G", (0, 0, 0)), ("X", (0.5, 0, 0.5)), ...]`` in fractional reciprocal
-coordinates (``None`` between two points makes a jump).
+coordinates (``None`` between two points makes a jump).  A path passes through at
+least two distinct k-points and every segment between jumps holds at least two
+points: a single point (``"G"`` or ``[("G", (0, 0, 0))]``) is refused alike, since
+a band structure needs a path (the modes at one wave vector are ``crystal.modes(k)``).
+A BandPath is used in its own cell; :mod:`granphon.kpaths` has the rules.
 
 Bands are connected by eigenvector overlap, so a band index follows one branch
 through crossings; each point carries its own mode character (on FCC Gamma-X the
@@ -20,111 +24,25 @@ from typing import Any
 
 import numpy as np
 
-from .errors import GranphonError, check_int
-from .packing import length_scale
-from .spacegroup import seekpath_points
+from .kpaths import MAX_BAND_BYTES, band_path
+from .spacegroup import seekpath_points  # noqa: F401 - its old home
 from .units import convert_frequency
 
-__all__ = ["BandStructure", "band_path", "band_structure", "connect_bands", "DEFAULT_PATHS"]
+__all__ = [
+    "BandStructure",
+    "band_path",
+    "band_structure",
+    "connect_bands",
+    "DEFAULT_PATHS",
+    "MAX_BAND_BYTES",
+]
 
 #: One-direction paths used by the command line when no path is given: the paper's
 #: Gamma-X for FCC, and the analogous first segment for the other lattices.
 DEFAULT_PATHS = {"fcc": "GX", "bcc": "GH", "sc": "GX", "hcp": "GA"}
 
 
-def _scaled_cell(crystal):
-    from ase.cell import Cell
-
-    return Cell(crystal.cell / length_scale(crystal.atoms))
-
-
-def band_path(crystal, path="auto", npoints: int = 200):
-    """An :class:`ase.dft.kpoints.BandPath` in the crystal's own cell (metres).
-
-    Parameters
-    ----------
-    crystal : GranularCrystal
-    path : str, BandPath or sequence of (label, fractional point) / None
-        See the module docstring; ``"seekpath"`` takes seekpath's suggested path in
-        the user's orientation (:func:`granphon.spacegroup.seekpath_points`).
-    npoints : int
-        Total number of k-points along the path (>= 2).
-
-    Raises
-    ------
-    GranphonError
-        Unknown special point, unusable path specification, too few points.
-    """
-    from ase.dft.kpoints import BandPath
-
-    npoints = check_int("npoints", npoints, 2)
-    if isinstance(path, BandPath):
-        return BandPath(crystal.atoms.cell, path.kpts, path.special_points, path.path)
-    if isinstance(path, str) and path.strip().lower() == "seekpath":
-        path = seekpath_points(crystal)
-    cell = _scaled_cell(crystal)
-    try:
-        lat = cell.get_bravais_lattice()
-    except Exception:  # noqa: BLE001 - ASE raises several types here
-        lat = None
-    if isinstance(path, str):
-        spec = path.strip()
-        if spec.lower() == "auto":
-            if lat is None:
-                raise GranphonError(
-                    "no standard path is known for this cell: give explicit points, e.g. "
-                    "[('G', (0, 0, 0)), ('X', (0.5, 0, 0))]"
-                )
-            bp = cell.bandpath(npoints=npoints)
-        else:
-            from ase.dft.kpoints import parse_path_string
-
-            try:
-                names = [p for seg in parse_path_string(spec) for p in seg]
-            except Exception as exc:  # noqa: BLE001
-                raise GranphonError(f"cannot parse k-path {path!r}: {exc}") from None
-            special = cell.bandpath(npoints=2).special_points if lat is not None else {}
-            unknown = sorted(set(names) - set(special))
-            if unknown:
-                raise GranphonError(
-                    f"unknown special point(s) {unknown} in path {path!r} for this "
-                    f"{lat.name if lat is not None else 'cell'} lattice; known points: "
-                    f"{', '.join(sorted(special)) or 'none'} (or give explicit fractional points)"
-                )
-            bp = cell.bandpath(spec, npoints=npoints)
-    else:
-        special, names, current = {}, [], []
-        try:
-            for item in path:
-                if item is None:
-                    if current:
-                        names.append(current)
-                    current = []
-                    continue
-                label, point = item
-                point = np.asarray(point, float)
-                if point.shape != (3,) or not np.all(np.isfinite(point)):
-                    raise ValueError("each point needs three finite fractional coordinates")
-                label = str(label)
-                if label in special and not np.allclose(special[label], point):
-                    label = f"{label}'"
-                special[label] = point
-                current.append(label)
-        except (TypeError, ValueError) as exc:
-            raise GranphonError(
-                f"explicit path must be a sequence of (label, (f1, f2, f3)) pairs or None for a "
-                f"jump: {exc}"
-            ) from None
-        if current:
-            names.append(current)
-        if sum(len(s) for s in names) < 2:
-            raise GranphonError("an explicit path needs at least two points")
-        spec = ",".join("".join(s) for s in names)
-        bp = cell.bandpath(spec, npoints=npoints, special_points=special)
-    return BandPath(crystal.atoms.cell, bp.kpts, bp.special_points, bp.path)
-
-
-def connect_bands(eigenvectors: np.ndarray, breaks=()) -> np.ndarray:
+def connect_bands(eigenvectors: np.ndarray, breaks: Any = ()) -> np.ndarray:
     """Order of the bands at each point that follows eigenvector overlap.
 
     Parameters
@@ -270,7 +188,7 @@ def _names(segments):
     return [parse_path_string(s)[0] for s in segments]
 
 
-def band_structure(crystal, path="auto", npoints: int = 200) -> BandStructure:
+def band_structure(crystal: Any, path: Any = "auto", npoints: int = 200) -> BandStructure:
     """Band structure of a crystal along a k-path.
 
     Parameters

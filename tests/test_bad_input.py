@@ -11,7 +11,10 @@ must raise a GranphonError whose message matches the regular expression ``patter
 
 from __future__ import annotations
 
+import functools
+import os
 import re
+import tempfile
 
 import numpy as np
 import pytest
@@ -23,6 +26,47 @@ import granphon.continuum
 
 def _paper():
     return gp.GranularCrystal(gp.fcc(A, RHO), PAPER_LAW)
+
+
+@functools.lru_cache(maxsize=1)
+def _paper_ph():
+    return _paper().to_phonopy()
+
+
+def _bandpath(cell, spec="GX", npoints=5):
+    """ASE's BandPath for ``cell`` (m): ASE cannot classify a cell in metres, so the
+    path is made on the cell in bead diameters and given back the cell in metres."""
+    from ase.cell import Cell
+    from ase.dft.kpoints import BandPath
+
+    bp = Cell(np.asarray(cell) / A).bandpath(spec, npoints=npoints)
+    return BandPath(np.asarray(cell), bp.kpts, bp.special_points, bp.path)
+
+
+def _text_file(text, name="band.yaml", mode="w"):
+    path = os.path.join(tempfile.mkdtemp(), name)
+    with open(path, mode) as fh:
+        fh.write(text)
+    return path
+
+
+@functools.lru_cache(maxsize=1)
+def _band_yaml_text():
+    path = os.path.join(tempfile.mkdtemp(), "band.yaml")
+    _paper().band_structure("GX", 4).write_band_yaml(path)
+    with open(path) as fh:
+        return fh.read()
+
+
+def _read_yaml(text, mode="w"):
+    from granphon.io.band_yaml import read_band_yaml
+
+    return read_band_yaml(_text_file(text, mode=mode))
+
+
+def _lw(crystal=None, direction=(1, 0, 0), **kwargs):
+    crystal = _paper() if crystal is None else crystal
+    return gp.continuum.long_wavelength(crystal, direction, **kwargs)
 
 
 # --- packings (granphon.build) ---------------------------------------------------------
@@ -55,6 +99,71 @@ WAVE_VECTORS = [
 # --- k-paths and band structures (granphon.bands) ----------------------------------------
 PATHS = [
     ("path-unknown-point", lambda: _paper().band_structure("GQ", 10), r"unknown special"),
+    ("path-empty-string", lambda: _paper().band_structure("", 10), r"empty.*'GX'"),
+    ("path-trailing-comma", lambda: _paper().band_structure("GX,", 10), r"empty segment"),
+    ("path-leading-comma", lambda: _paper().band_structure(",GX", 10), r"empty segment"),
+    ("path-double-comma", lambda: _paper().band_structure("GX,,KL", 10), r"empty segment"),
+    ("path-one-point-string", lambda: _paper().band_structure("G", 10), r"single k-point"),
+    ("path-zero-length", lambda: _paper().band_structure("GG", 10), r"single k-point"),
+    (
+        "path-one-point-explicit",
+        lambda: _paper().band_structure([("G", (0, 0, 0))], 10),
+        r"single k-point.*crystal\.modes",
+    ),
+    ("path-lone-point-segment", lambda: _paper().band_structure("GX,L", 10), r"'L'.*single"),
+    (
+        "path-explicit-lone-segment",
+        lambda: _paper().band_structure(
+            [("G", (0, 0, 0)), ("X", (0.5, 0, 0.5)), None, ("L", (0.5, 0.5, 0.5))], 10
+        ),
+        r"'L'.*single point",
+    ),
+    (
+        "path-npoints-1e9",
+        lambda: _paper().band_structure("GX", 10**9),
+        r"npoints=1000000000.*GB.*MAX_BAND_BYTES.*npoints <=",
+    ),
+    ("path-npoints-2.5", lambda: _paper().band_structure("GX", 2.5), r"npoints.*integer"),
+    ("path-npoints-0", lambda: _paper().band_structure("GX", 0), r"npoints.*>= 2"),
+    ("path-npoints-string", lambda: _paper().band_structure("GX", "ten"), r"npoints"),
+    (
+        "path-label-not-string",
+        lambda: _paper().band_structure([(1, (0, 0, 0)), ("X", (0.5, 0, 0.5))], 10),
+        r"label 1 .*string",
+    ),
+    (
+        "path-label-two-names",
+        lambda: _paper().band_structure([("GX", (0, 0, 0)), ("X", (0.5, 0, 0.5))], 10),
+        r"'GX'.*not one point name",
+    ),
+    (
+        "path-label-with-comma",
+        lambda: _paper().band_structure([("G,", (0, 0, 0)), ("X", (0.5, 0, 0.5))], 10),
+        r"not one point name",
+    ),
+    (
+        "path-point-two-coordinates",
+        lambda: _paper().band_structure([("G", (0, 0)), ("X", (0.5, 0, 0.5))], 10),
+        r"three finite fractional",
+    ),
+    (
+        "path-point-nan",
+        lambda: _paper().band_structure([("G", (np.nan, 0, 0)), ("X", (0.5, 0, 0.5))], 10),
+        r"finite",
+    ),
+    ("path-not-a-path", lambda: _paper().band_structure(42, 10), r"explicit path must be"),
+    ("path-lower-case", lambda: _paper().band_structure("gx", 10), r"unknown special.*known"),
+    (
+        "path-bandpath-other-orientation",
+        lambda: _paper().band_structure(_bandpath(gp.fcc(A, RHO, orientation="cubic").cell)),
+        r"another cell.*band_structure\('GX'\)",
+    ),
+    (
+        "path-bandpath-other-size",
+        lambda: _paper().band_structure(_bandpath(gp.fcc(A, RHO).cell[:] * 1e3)),
+        r"another cell.*orientation or size",
+    ),
+    ("path-unit-khz", lambda: _paper().band_structure("GX", 5).to_ase("khz"), r"kHz"),
 ]
 
 
@@ -64,6 +173,29 @@ CONTINUUM = [
         "model-unknown",
         lambda: gp.continuum.model("cosserrat", _paper()),
         r"unknown continuum model",
+    ),
+    ("lw-npoints-4.7", lambda: _lw(npoints=4.7), r"npoints.*integer >= 4.*4\.7"),
+    ("lw-npoints-string", lambda: _lw(npoints="abc"), r"npoints.*integer"),
+    ("lw-npoints-3", lambda: _lw(npoints=3), r"npoints.*>= 4"),
+    ("lw-ka-max-string", lambda: _lw(ka_max="x"), r"ka_max.*number"),
+    ("lw-ka-max-zero", lambda: _lw(ka_max=0.0), r"ka_max.*positive"),
+    ("lw-ka-max-large", lambda: _lw(ka_max=2.0), r"ka_max.*0\.5"),
+    ("lw-direction-zero", lambda: _lw(direction=(0, 0, 0)), r"zero length.*non-zero"),
+    ("lw-direction-2-components", lambda: _lw(direction=(1, 0)), r"direction.*3 finite"),
+    ("lw-direction-nan", lambda: _lw(direction=(np.nan, 0, 0)), r"direction.*finite"),
+    ("lw-direction-word", lambda: _lw(direction="x"), r"direction.*'1,0,0'"),
+    ("lw-models-none", lambda: _lw(models=None), r"models must be.*models='enhanced'"),
+    ("lw-models-typo-in-string", lambda: _lw(models="enhanced,cosserrat"), r"'cosserrat'"),
+    ("lw-atoms-not-crystal", lambda: _lw(crystal=gp.fcc(A, RHO)), r"GranularCrystal\(atoms"),
+    (
+        "lw-free-rotations",
+        lambda: _lw(crystal=gp.GranularCrystal(gp.fcc(A, RHO), gp.LinearContact(1e5, 0.0))),
+        r"k_s > 0",
+    ),
+    (
+        "model-atoms-not-crystal",
+        lambda: gp.continuum.model("enhanced", gp.fcc(A, RHO)),
+        r"GranularCrystal",
     ),
 ]
 
@@ -84,6 +216,102 @@ INTERCHANGE = [
         "extxyz-missing-file",
         lambda: __import__("granphon.io.ase").io.ase.read_extxyz("/nonexistent/x.extxyz"),
         r"not found|does not exist|no such file",
+    ),
+    # FCC, paper's orientation: a_2 = (0, a, 0) is a contact, and in an n-fold supercell
+    # along a_2 the contacts +a_2 and -a_2 differ by 2 a_2: they land on the same pair for
+    # n = 1 (each onto the bead's own image) and n = 2, so n = 3 on every axis is smallest
+    ("phonopy-supercell-1", lambda: _paper().to_phonopy(supercell=1), r"too small.*\(3, 3, 3\)"),
+    (
+        "phonopy-supercell-1-1-2",
+        lambda: _paper().to_phonopy(supercell=(1, 1, 2)),
+        r"too small.*supercell=\(3, 3, 3\)",
+    ),
+    ("phonopy-supercell-negative", lambda: _paper().to_phonopy(supercell=-3), r">= 1"),
+    ("phonopy-supercell-zero-axis", lambda: _paper().to_phonopy(supercell=(3, 0, 3)), r">= 1"),
+    ("phonopy-supercell-2.5", lambda: _paper().to_phonopy(supercell=2.5), r"non-integer"),
+    (
+        "phonopy-supercell-left-handed",
+        lambda: _paper().to_phonopy(supercell=-3 * np.eye(3)),
+        r"determinant -27.*positive",
+    ),
+    (
+        "phonopy-supercell-singular",
+        lambda: _paper().to_phonopy(supercell=[[3, 0, 0], [3, 0, 0], [0, 0, 3]]),
+        r"determinant 0",
+    ),
+    (
+        "phonopy-supercell-shape",
+        lambda: _paper().to_phonopy(supercell=[[3, 0, 0], [0, 3, 0]]),
+        r"shape \(2, 3\).*\(3, 3\)",
+    ),
+    ("phonopy-supercell-string", lambda: _paper().to_phonopy(supercell="big"), r"supercell="),
+    (
+        "phonopy-k-to-q-shape",
+        lambda: __import__("granphon.io.phonopy").io.phonopy.k_to_q(_paper_ph(), [1.0, 2.0]),
+        r"shape",
+    ),
+    (
+        "phonopy-q-to-k-shape",
+        lambda: __import__("granphon.io.phonopy").io.phonopy.q_to_k(_paper_ph(), [[0.1, 0.2]]),
+        r"q must be.*\(\.\.\., 3\)",
+    ),
+    (
+        "phonopy-q-to-k-nan",
+        lambda: __import__("granphon.io.phonopy").io.phonopy.q_to_k(_paper_ph(), [np.nan, 0, 0]),
+        r"finite",
+    ),
+    (
+        "phonopy-k-to-q-not-phonopy",
+        lambda: __import__("granphon.io.phonopy").io.phonopy.k_to_q(_paper(), [1.0, 0, 0]),
+        r"to_phonopy\(\)",
+    ),
+    (
+        "band-yaml-missing-file",
+        lambda: __import__("granphon.io.band_yaml").io.band_yaml.read_band_yaml("/nonexist/b.yaml"),
+        r"/nonexist/b\.yaml.*no such file",
+    ),
+    (
+        "band-yaml-directory",
+        lambda: __import__("granphon.io.band_yaml").io.band_yaml.read_band_yaml(
+            tempfile.gettempdir()
+        ),
+        r"directory",
+    ),
+    ("band-yaml-empty", lambda: _read_yaml(""), r"band\.yaml.*empty"),
+    ("band-yaml-garbage", lambda: _read_yaml("phonon: [unclosed"), r"not valid YAML"),
+    ("band-yaml-binary", lambda: _read_yaml(bytes(range(256)), mode="wb"), r"not a text"),
+    ("band-yaml-no-phonon", lambda: _read_yaml("nqpoint: 3\nnpath: 1\n"), r"no 'phonon'"),
+    ("band-yaml-plain-text", lambda: _read_yaml("hello world"), r"not a band\.yaml"),
+    (
+        "band-yaml-missing-distance",
+        lambda: _read_yaml(_band_yaml_text().replace("  distance:", "  dist:", 1)),
+        r"distances.*missing 'distance'",
+    ),
+    (
+        "band-yaml-segment-count",
+        lambda: _read_yaml(
+            _band_yaml_text().replace("segment_nqpoint:\n- 4", "segment_nqpoint:\n- 5")
+        ),
+        r"segment_nqpoint.*sum 5",
+    ),
+    (
+        "band-yaml-ragged-bands",
+        lambda: _read_yaml(_band_yaml_text().replace("  - # 6\n    frequency:", "    other:", 1)),
+        r"band frequencies",
+    ),
+    (
+        "band-yaml-write-to-directory",
+        lambda: _paper().band_structure("GX", 4).write_band_yaml(tempfile.mkdtemp()),
+        r"directory",
+    ),
+    (
+        "band-yaml-write-unit-khz",
+        lambda: (
+            _paper()
+            .band_structure("GX", 4)
+            .write_band_yaml(_text_file("", "b.yaml"), True, unit="khz")
+        ),
+        r"kHz",
     ),
 ]
 
@@ -130,3 +358,51 @@ def test_cli_bad_input_exits_with_one_paragraph(argv, pattern, tmp_path, capsys)
 def test_edge_case_gamma_point_has_three_zero_frequencies():
     omega = _paper().omega(np.zeros(3))
     assert np.count_nonzero(omega < 1e-7 * omega.max()) == 3
+
+
+# --- valid edge cases of k-paths, continuum, phonopy (issue 9, paths/continuum/interchange) --
+def test_edge_bandpath_of_another_basis_of_the_same_lattice_keeps_its_wave_vectors():
+    crystal = _paper()
+    a = np.asarray(crystal.cell)
+    other = np.array([a[0], a[1], a[0] + a[1] + a[2]])  # same lattice, another basis
+    bp = _bandpath(other, "GXL", 7)
+    bs = crystal.band_structure(bp)
+    # ASE's own Cartesian k-points of the path (1/m, no 2 pi), through the path's cell
+    expected = 2 * np.pi * np.asarray(bp.kpts) @ np.linalg.inv(other).T
+    assert np.allclose(bs.kpts, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+    assert bs.tick_labels == ["G", "X", "L"]
+
+
+def test_edge_bandpath_of_the_crystals_own_cell_is_used_as_it_is():
+    crystal = _paper()
+    bp = _bandpath(crystal.cell, "GXW", 9)
+    assert np.array_equal(crystal.band_structure(bp).path.kpts, bp.kpts)
+
+
+def test_edge_explicit_path_repeated_label_at_another_point_and_subscripts():
+    crystal = _paper()
+    X, X2 = (0.5, 0.0, 0.5), (0.0, 0.5, 0.5)
+    bs = crystal.band_structure([("X", X), ("G", (0, 0, 0)), ("X", X2)], 11)
+    assert bs.tick_labels == ["X", "G", "X2"]
+    assert np.allclose(bs.path.kpts[-1], X2)
+    assert crystal.band_structure([("G", (0, 0, 0)), ("X_1", X)], 5).tick_labels == ["G", "X1"]
+
+
+def test_edge_phonopy_integral_float_and_nondiagonal_supercells_are_exact():
+    from granphon.io.phonopy import k_to_q
+
+    crystal = _paper()
+    k = np.array([[812.0, -431.0, 265.0]])
+    for supercell in (3.0, [[0, 3, 3], [3, 0, 3], [3, 3, 0]]):
+        ph = crystal.to_phonopy(supercell=supercell)
+        ph.run_qpoints(k_to_q(ph, k))
+        hz = np.sort(ph.qpoints.frequencies[0])
+        assert np.allclose(2 * np.pi * hz, crystal.omega(k)[0], rtol=1e-10)
+
+
+def test_edge_long_wavelength_takes_one_model_name_or_a_comma_separated_string():
+    one = _lw(models="enhanced")
+    listed = _lw(models=("cosserat", "enhanced"))
+    assert one.models == ["enhanced"]
+    assert _lw(models="cosserat, enhanced").models == ["cosserat", "enhanced"]
+    assert one.branches["enhanced"][3].omega0 == listed.branches["enhanced"][3].omega0

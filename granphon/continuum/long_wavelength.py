@@ -23,11 +23,11 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from ..dynamics import as_kpoints
-from ..errors import GranphonError
+from ..errors import GranphonError, check_int, check_positive
 from .models import ContinuumInstabilityWarning, model
 
 __all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction", "DEFAULT_MODELS"]
@@ -35,7 +35,7 @@ __all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction"
 DEFAULT_MODELS = ("classical", "cosserat", "enhanced", "second-gradient")
 
 
-def parse_direction(direction) -> np.ndarray:
+def parse_direction(direction: Any) -> np.ndarray:
     """A propagation direction: array-like (3,) or a string ``"1,0,0"`` / ``"110"``
     (Cartesian components) -> unit vector (3,).  Zero length raises GranphonError."""
     if isinstance(direction, str):
@@ -50,9 +50,15 @@ def parse_direction(direction) -> np.ndarray:
                 f"cannot read direction {direction!r}: give three Cartesian components, "
                 "e.g. '1,0,0' or '1,1,1'"
             ) from None
-    d = as_kpoints(direction, "direction")
-    if d.shape != (3,):
-        raise GranphonError(f"direction must be one vector of 3 components, got shape {d.shape}")
+    try:
+        d = np.asarray(direction, dtype=float)
+    except (TypeError, ValueError):
+        d = np.empty(0)
+    if d.shape != (3,) or not np.all(np.isfinite(d)):
+        raise GranphonError(
+            f"direction must be one vector of 3 finite Cartesian components (any length), "
+            f"e.g. (1, 0, 0) or '1,1,1', got {direction!r}"
+        )
     norm = float(np.linalg.norm(d))
     if norm == 0.0:
         raise GranphonError(
@@ -225,8 +231,25 @@ def _pair(ref6: np.ndarray, vec6: np.ndarray, groups) -> np.ndarray:
     return perm
 
 
+def _model_names(models: Any) -> list[str]:
+    """Model names from a sequence, one name, or a comma-separated string."""
+    if isinstance(models, str):
+        return [m.strip() for m in models.split(",") if m.strip()]
+    try:
+        return list(models)
+    except TypeError:
+        raise GranphonError(
+            f"models must be a model name, a comma-separated string or a sequence of names "
+            f"(e.g. models='enhanced' or models=('cosserat', 'enhanced')), got {models!r}"
+        ) from None
+
+
 def long_wavelength(
-    crystal, direction, models=DEFAULT_MODELS, ka_max: float = 0.04, npoints: int = 8
+    crystal: Any,
+    direction: Any,
+    models: Any = DEFAULT_MODELS,
+    ka_max: float = 0.04,
+    npoints: int = 8,
 ) -> LongWavelength:
     """Compare the k -> 0 behaviour of the discrete model and continuum models.
 
@@ -235,8 +258,9 @@ def long_wavelength(
     crystal : GranularCrystal
     direction : array-like (3,) or str
         Cartesian propagation direction (any length > 0), e.g. ``(1, 1, 0)`` or ``"1,1,1"``.
-    models : sequence of str
-        Continuum model names (see :data:`granphon.continuum.MODELS`).
+    models : str or sequence of str
+        Continuum model names (see :data:`granphon.continuum.MODELS`): a sequence, one
+        name (``"enhanced"``) or a comma-separated string (``"cosserat,enhanced"``).
     ka_max : float
         Largest sampled ``q a`` (dimensionless); the samples are
         ``q a = ka_max * linspace(0.25, 1, npoints)``.
@@ -247,12 +271,21 @@ def long_wavelength(
     -------
     LongWavelength
     """
+    if not hasattr(crystal, "contacts"):
+        raise GranphonError(
+            f"long_wavelength needs a GranularCrystal, got {type(crystal).__name__}: build one "
+            "with granphon.GranularCrystal(atoms, contact)"
+        )
     n_hat = parse_direction(direction)
-    if not (np.isfinite(ka_max) and 0 < ka_max <= 0.5):
-        raise GranphonError(f"ka_max must be in (0, 0.5], got {ka_max!r}")
-    if int(npoints) < 4:
-        raise GranphonError(f"npoints must be at least 4 for the fits, got {npoints!r}")
-    if not hasattr(crystal, "contacts") or len(crystal.contacts) == 0:
+    ka_max = check_positive("ka_max (largest q a, dimensionless)", ka_max)
+    if ka_max > 0.5:
+        raise GranphonError(
+            f"ka_max (largest q a, dimensionless) must be at most 0.5 for a long-wavelength "
+            f"fit, got {ka_max!r}: use e.g. ka_max=0.04"
+        )
+    npoints = check_int("npoints (number of q samples for the fits)", npoints, 4)
+    models = _model_names(models)
+    if len(crystal.contacts) == 0:
         raise GranphonError(
             "the crystal has no contacts, so its continuum limit is undefined: build a "
             "GranularCrystal whose beads touch"
@@ -267,7 +300,7 @@ def long_wavelength(
             "for a long-wavelength comparison of optical branches"
         )
     a = float(np.mean(crystal.diameter))
-    ka = ka_max * np.linspace(0.25, 1.0, int(npoints))
+    ka = ka_max * np.linspace(0.25, 1.0, npoints)
     q = ka / a
     k = q[:, None] * n_hat[None, :]
     n = crystal.n_beads

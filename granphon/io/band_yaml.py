@@ -11,7 +11,7 @@ pseudo-atom cell of :mod:`granphon.io.pseudo` (two pseudo-atoms per bead).
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -21,8 +21,11 @@ from . import check_output_path
 from .pseudo import pseudo_atom_arrays
 
 if TYPE_CHECKING:
-    from ..bands import BandStructure
     from ..crystal import GranularCrystal
+
+#: A granphon band structure (granphon.bands.BandStructure: not imported here, so that
+#: bands -> io.band_yaml is the only edge between the two modules).
+BandStructure = Any
 
 __all__ = ["write_band_yaml", "read_band_yaml"]
 
@@ -224,29 +227,121 @@ def write_band_yaml(
     path.write_text("\n".join(lines) + "\n")
 
 
+def _load_yaml(name: str, filename: str | os.PathLike) -> dict:
+    """The top-level mapping of a band.yaml, or a GranphonError naming the file."""
+    fix = "give the path of a band.yaml written by phonopy or granphon"
+    try:
+        with open(filename) as fh:
+            text = fh.read()
+    except FileNotFoundError:
+        raise GranphonError(f"cannot read {name!r}: no such file; {fix}") from None
+    except IsADirectoryError:
+        raise GranphonError(f"cannot read {name!r}: it is a directory; {fix}") from None
+    except OSError as exc:
+        raise GranphonError(f"cannot read {name!r}: {exc.strerror}; {fix}") from None
+    except UnicodeDecodeError:
+        raise GranphonError(f"cannot read {name!r}: it is not a text (YAML) file; {fix}") from None
+    try:
+        data = yaml.load(text, Loader=getattr(yaml, "CLoader", yaml.Loader))
+    except yaml.YAMLError as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else "syntax error"
+        raise GranphonError(
+            f"cannot read {name!r}: it is not valid YAML ({first}); {fix}"
+        ) from None
+    if data is None:
+        raise GranphonError(f"cannot read {name!r}: the file is empty; {fix}")
+    if not isinstance(data, dict) or not isinstance(data.get("phonon"), list):
+        raise GranphonError(
+            f"cannot read {name!r}: it is not a band.yaml (no 'phonon' list of q-points); {fix}"
+        )
+    if not data["phonon"]:
+        raise GranphonError(f"cannot read {name!r}: its 'phonon' list holds no q-points; {fix}")
+    return data
+
+
+def _array(name: str, what: str, build, shape_ok) -> np.ndarray:
+    """``np.array(build())`` or a GranphonError saying which part of the file is bad."""
+    try:
+        out = build()
+    except (KeyError, TypeError, ValueError, IndexError) as exc:
+        missing = f"missing {exc}" if isinstance(exc, KeyError) else "entries of unequal length"
+        raise GranphonError(
+            f"cannot read {name!r}: its {what} are incomplete ({missing}); the file is not a "
+            "complete band.yaml (rewrite it with phonopy or write_band_yaml)"
+        ) from None
+    if not shape_ok(out):
+        size = f"sum {int(out.sum())}" if out.dtype.kind == "i" else f"shape {out.shape}"
+        raise GranphonError(
+            f"cannot read {name!r}: its {what} ({size}) do not fit its q-points and bands "
+            "(inconsistent shapes); the file is not a complete band.yaml"
+        )
+    return out
+
+
+def _eigenvectors(name: str, phonon: list) -> np.ndarray | None:
+    """(N, 3 natom, nb) complex, or None if the file has no eigenvectors."""
+    if not (isinstance(phonon[0].get("band"), list) and phonon[0]["band"]):
+        return None
+    if not isinstance(phonon[0]["band"][0], dict) or "eigenvector" not in phonon[0]["band"][0]:
+        return None
+
+    def build():
+        return np.array([[b["eigenvector"] for b in p["band"]] for p in phonon], float)
+
+    raw = _array(
+        name, "eigenvectors", build, lambda r: r.ndim == 5 and r.shape[3:] == (3, 2)
+    )  # (N, nb, natom, 3, 2) -> (N, 3 natom, nb) complex
+    vecs = (raw[..., 0] + 1j * raw[..., 1]).reshape(len(phonon), raw.shape[1], -1)
+    return vecs.transpose(0, 2, 1)
+
+
 def read_band_yaml(filename: str | os.PathLike) -> dict:
     """Read a ``band.yaml`` (phonopy's or granphon's) into plain arrays: ``qpoints``
     (N, 3) fractional, ``distance`` (N,), ``frequency`` (N, nb) in the file's units,
     ``segment_nqpoint``, ``labels``, ``frequency_unit`` (None for phonopy's THz), and
-    ``eigenvectors`` (N, 3 natom, nb) complex if the file has them (else None)."""
-    try:
-        with open(filename) as fh:
-            data = yaml.load(fh, Loader=getattr(yaml, "CLoader", yaml.Loader))
-    except OSError as exc:
-        raise GranphonError(f"cannot read {filename!r}: {exc.strerror}") from None
+    ``eigenvectors`` (N, 3 natom, nb) complex if the file has them (else None).
+
+    Raises
+    ------
+    GranphonError
+        A missing, empty or non-YAML file, or one that is not a complete band.yaml
+        (no ``phonon`` list, q-points without position, distance or frequencies,
+        shapes or segment counts that disagree); the message names the file.
+    """
+    name = str(filename)
+    data = _load_yaml(name, filename)
     phonon = data["phonon"]
-    vecs = None
-    if phonon and "eigenvector" in phonon[0]["band"][0]:
-        raw = np.array([[b["eigenvector"] for b in p["band"]] for p in phonon], float)
-        # (N, nb, natom, 3, 2) -> (N, 3 natom, nb) complex
-        vecs = (raw[..., 0] + 1j * raw[..., 1]).reshape(len(phonon), raw.shape[1], -1)
-        vecs = vecs.transpose(0, 2, 1)
+    N = len(phonon)
+    qpoints = _array(
+        name,
+        "q-positions",
+        lambda: np.array([p["q-position"] for p in phonon], float),
+        lambda a: a.shape == (N, 3),
+    )
+    distance = _array(
+        name,
+        "distances",
+        lambda: np.array([p["distance"] for p in phonon], float),
+        lambda a: a.shape == (N,),
+    )
+    frequency = _array(
+        name,
+        "band frequencies",
+        lambda: np.array([[b["frequency"] for b in p["band"]] for p in phonon], float),
+        lambda a: a.ndim == 2 and a.shape[0] == N and a.shape[1] > 0,
+    )
+    segments = _array(
+        name,
+        "segment_nqpoint counts",
+        lambda: np.array(data.get("segment_nqpoint", [N]), int).reshape(-1),
+        lambda a: int(a.sum()) == N and np.all(a > 0),
+    )
     return {
-        "eigenvectors": vecs,
-        "qpoints": np.array([p["q-position"] for p in phonon], float),
-        "distance": np.array([p["distance"] for p in phonon], float),
-        "frequency": np.array([[b["frequency"] for b in p["band"]] for p in phonon], float),
-        "segment_nqpoint": np.array(data["segment_nqpoint"], int),
+        "eigenvectors": _eigenvectors(name, phonon),
+        "qpoints": qpoints,
+        "distance": distance,
+        "frequency": frequency,
+        "segment_nqpoint": segments,
         "labels": data.get("labels", []),
         "frequency_unit": data.get("frequency_unit"),
     }

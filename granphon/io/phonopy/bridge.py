@@ -16,7 +16,7 @@ from ...dynamics import as_kpoints
 from ...errors import GranphonError
 from ...packing import length_scale
 from ..pseudo import pseudo_atom_arrays
-from .force_constants import _supercell_matrix, minimal_supercell, supercell_force_constants
+from .force_constants import check_supercell, minimal_supercell, supercell_force_constants
 from .guarded import GranularPhonopy
 
 if TYPE_CHECKING:
@@ -78,7 +78,7 @@ def to_phonopy(
             f"to_phonopy needs a GranularCrystal, got {type(crystal).__name__}: build one with "
             "granphon.GranularCrystal(atoms, contact)"
         )
-    S = minimal_supercell(crystal) if supercell is None else _supercell_matrix(supercell)
+    S = minimal_supercell(crystal) if supercell is None else check_supercell(crystal, supercell)
     scale = length_scale(crystal.atoms)
     ph = GranularPhonopy(
         pseudo_atoms(crystal),
@@ -92,7 +92,23 @@ def to_phonopy(
     fc = supercell_force_constants(crystal, ph.supercell, compact=True)
     _check_multiplicity(ph, fc, S)
     ph.force_constants = fc
+    _check_branch_vectors(ph, crystal, S)
     return ph
+
+
+def _check_branch_vectors(ph: GranularPhonopy, crystal: GranularCrystal, S: np.ndarray) -> None:
+    """phonopy's minimum-image folding must reproduce every branch vector: its
+    eigenvalues at a generic q equal granphon's omega^2 (1e-9 of the largest)."""
+    q = np.array([0.1371, 0.2513, 0.3637]) * np.asarray(crystal.atoms.pbc, float)
+    ph.dynamical_matrix.run(q)
+    theirs = np.linalg.eigvalsh(ph.dynamical_matrix.dynamical_matrix)
+    ours = crystal.omega(q_to_k(ph, q)) ** 2
+    if not np.allclose(np.sort(theirs), ours, rtol=0.0, atol=1e-9 * float(np.max(ours))):
+        raise GranphonError(
+            f"supercell {S.tolist()}: phonopy's shortest vectors do not reproduce the contact "
+            "branch vectors (wrong frequencies); use supercell=None (the smallest exact one) "
+            "or a larger supercell"
+        )
 
 
 def _check_multiplicity(ph: GranularPhonopy, fc: np.ndarray, S: np.ndarray) -> None:
@@ -110,13 +126,33 @@ def _check_multiplicity(ph: GranularPhonopy, fc: np.ndarray, S: np.ndarray) -> N
         )
 
 
+def _primitive_cell(ph: Phonopy, what: str) -> np.ndarray:
+    cell = getattr(getattr(ph, "primitive", None), "cell", None)
+    if cell is None:
+        raise GranphonError(
+            f"{what} needs the phonopy object as first argument (ph = crystal.to_phonopy()), "
+            f"got {type(ph).__name__}"
+        )
+    return np.asarray(cell, float)
+
+
 def k_to_q(ph: Phonopy, k: ArrayLike) -> np.ndarray:
     """Cartesian wave vectors ``k`` (..., 3) in rad/m -> phonopy's fractional q-points
     (..., 3) in the basis of ``ph.primitive`` (``q_i = k . a_i / 2 pi``)."""
-    return as_kpoints(k) @ np.asarray(ph.primitive.cell).T / (2 * np.pi)
+    cell = _primitive_cell(ph, "k_to_q")
+    return as_kpoints(k) @ cell.T / (2 * np.pi)
 
 
 def q_to_k(ph: Phonopy, q: ArrayLike) -> np.ndarray:
     """phonopy's fractional q-points (..., 3) -> Cartesian wave vectors in rad/m."""
-    q = np.asarray(q, float)
-    return 2 * np.pi * q @ np.linalg.inv(np.asarray(ph.primitive.cell)).T
+    cell = _primitive_cell(ph, "q_to_k")
+    try:
+        q = np.asarray(q, dtype=float)
+    except (TypeError, ValueError):
+        q = np.empty(0)
+    if q.ndim == 0 or q.shape[-1] != 3 or not np.all(np.isfinite(q)):
+        raise GranphonError(
+            "q must be finite fractional q-points of shape (..., 3) in the reciprocal basis "
+            f"of ph.primitive, got shape {q.shape}"
+        )
+    return 2 * np.pi * q @ np.linalg.inv(cell).T

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 
     from ...crystal import GranularCrystal
 
-__all__ = ["minimal_supercell", "supercell_force_constants"]
+__all__ = ["minimal_supercell", "supercell_force_constants", "check_supercell"]
 
 
 def _is_exact(vectors: np.ndarray, lattice: np.ndarray, rtol: float = 1e-6) -> bool:
@@ -70,22 +70,48 @@ def minimal_supercell(crystal: GranularCrystal, max_size: int = 8) -> np.ndarray
 
 
 def _supercell_matrix(supercell: int | ArrayLike) -> np.ndarray:
+    """``supercell`` as a (3, 3) integer matrix: an integer n >= 1 (n x n x n), three
+    integers >= 1 (a diagonal supercell) or a (3, 3) integer matrix with positive
+    determinant; integral floats (2.0) are accepted."""
+    usage = (
+        "give an integer >= 1, three integers >= 1 or a (3, 3) integer matrix with positive "
+        "determinant, e.g. supercell=3 or supercell=(3, 3, 3), or supercell=None for the "
+        "smallest exact one"
+    )
     try:
-        S = np.asarray(supercell)
-        if S.ndim == 0:
-            S = np.eye(3) * S
-        elif S.shape == (3,):
-            S = np.diag(S)
-        if S.shape != (3, 3) or not np.allclose(S, np.round(S)):
-            raise ValueError
-        S = np.round(S).astype(int)
+        S = np.asarray(supercell, dtype=float)
     except (TypeError, ValueError):
+        raise GranphonError(f"supercell={supercell!r} is not numbers: {usage}") from None
+    if S.shape not in ((), (3,), (3, 3)):
+        raise GranphonError(f"supercell has shape {S.shape}: {usage}")
+    if not (np.all(np.isfinite(S)) and np.array_equal(S, np.round(S))):
+        raise GranphonError(f"supercell={supercell!r} has non-integer entries: {usage}")
+    if S.ndim < 2 and np.any(S < 1):
+        raise GranphonError(f"supercell={supercell!r} has entries below 1: {usage}")
+    S = np.round(np.eye(3) * S if S.ndim == 0 else np.diag(S) if S.ndim == 1 else S).astype(int)
+    if round(np.linalg.det(S)) < 1:
         raise GranphonError(
-            f"supercell must be an integer, three integers or an integer (3, 3) matrix, got "
-            f"{supercell!r}"
-        ) from None
-    if round(abs(np.linalg.det(S))) < 1:
-        raise GranphonError(f"supercell matrix {S.tolist()} is singular: give a non-zero volume")
+            f"supercell matrix {S.tolist()} has determinant {round(np.linalg.det(S))} "
+            f"(it must hold a positive number of cells, right-handed): {usage}"
+        )
+    return S
+
+
+def check_supercell(crystal: GranularCrystal, supercell: int | ArrayLike) -> np.ndarray:
+    """``supercell`` as a (3, 3) integer matrix, or a :class:`GranphonError` unless
+    phonopy's folding is exact in it: every directed contact maps to its own pair of
+    supercell atoms (no contact folds onto a bead's own image, no two contacts of a
+    bead land on the same pair) and is the unique shortest vector of that pair, so
+    phonopy's minimum-image convention reproduces the branch vector."""
+    S = _supercell_matrix(supercell)
+    if not _is_exact(crystal.contacts.vector, S @ crystal.cell):
+        best = minimal_supercell(crystal)
+        raise GranphonError(
+            f"supercell {S.tolist()} is too small for phonopy (not exact): a contact folds "
+            "onto a bead's own image or onto another contact of the same bead (phonopy would "
+            "sum them and give wrong frequencies); the smallest exact diagonal supercell is "
+            f"supercell={tuple(int(n) for n in np.diag(best))} (or supercell=None)"
+        )
     return S
 
 
