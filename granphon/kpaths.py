@@ -229,6 +229,11 @@ def band_path(crystal: Any, path: Any = "auto", npoints: int = 200):
     """
     from ase.dft.kpoints import BandPath
 
+    if not hasattr(crystal, "reciprocal_cell"):
+        raise GranphonError(
+            f"a band structure needs a GranularCrystal, got {type(crystal).__name__}: build one "
+            "with granphon.GranularCrystal(atoms, contact)"
+        )
     npoints = check_int("npoints", npoints, 2)
     if isinstance(path, BandPath):
         _check_memory(crystal, len(path.kpts))

@@ -164,6 +164,11 @@ PATHS = [
         r"another cell.*orientation or size",
     ),
     ("path-unit-khz", lambda: _paper().band_structure("GX", 5).to_ase("khz"), r"kHz"),
+    (
+        "path-atoms-not-crystal",
+        lambda: __import__("granphon.bands").bands.band_structure(gp.fcc(A, RHO), "GX"),
+        r"GranularCrystal\(atoms, contact\)",
+    ),
 ]
 
 
@@ -298,6 +303,27 @@ INTERCHANGE = [
         "band-yaml-ragged-bands",
         lambda: _read_yaml(_band_yaml_text().replace("  - # 6\n    frequency:", "    other:", 1)),
         r"band frequencies",
+    ),
+    (
+        "band-yaml-read-file-descriptor",
+        lambda: __import__("granphon.io.band_yaml").io.band_yaml.read_band_yaml(0),
+        r"file name",
+    ),
+    (
+        "band-yaml-write-unit-rad-s",
+        lambda: (
+            _paper().band_structure("GX", 4).write_band_yaml(_text_file(""), True, unit="rad/s")
+        ),
+        r"Hz, kHz, THz",
+    ),
+    (
+        "band-yaml-write-crystal-is-atoms",
+        lambda: (
+            _paper()
+            .band_structure("GX", 4)
+            .write_band_yaml(_text_file(""), True, crystal=gp.fcc(A, RHO))
+        ),
+        r"crystal=.*GranularCrystal",
     ),
     (
         "band-yaml-write-to-directory",

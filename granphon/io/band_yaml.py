@@ -100,6 +100,11 @@ def _check_request(bs: BandStructure, unit: str, crystal: GranularCrystal | None
                 "with crystal.band_structure(path)"
             )
     if crystal is not None:
+        if not hasattr(crystal, "n_beads"):
+            raise GranphonError(
+                f"crystal= must be the GranularCrystal of the band structure, got "
+                f"{type(crystal).__name__}: pass crystal=granphon.GranularCrystal(atoms, contact)"
+            )
         return crystal.cell
     if getattr(bs, "path", None) is not None:
         return np.asarray(bs.path.cell)
@@ -230,6 +235,10 @@ def write_band_yaml(
 def _load_yaml(name: str, filename: str | os.PathLike) -> dict:
     """The top-level mapping of a band.yaml, or a GranphonError naming the file."""
     fix = "give the path of a band.yaml written by phonopy or granphon"
+    if not isinstance(filename, str | os.PathLike):
+        raise GranphonError(
+            f"read_band_yaml needs a file name (str or path), got {type(filename).__name__}; {fix}"
+        )
     try:
         with open(filename) as fh:
             text = fh.read()
