@@ -164,6 +164,13 @@ PATHS = [
         r"another cell.*orientation or size",
     ),
     ("path-unit-khz", lambda: _paper().band_structure("GX", 5).to_ase("khz"), r"kHz"),
+    (  # the cubic cell of FCC is a 4-bead supercell: ASE's X there is FCC's (1/2) X
+        "path-bandpath-conventional-cell",
+        lambda: gp.GranularCrystal(gp.fcc(A, RHO, orientation="cubic"), PAPER_LAW).band_structure(
+            _bandpath(np.eye(3) * A * np.sqrt(2))
+        ),
+        r"another cell",
+    ),
     (
         "path-atoms-not-crystal",
         lambda: __import__("granphon.bands").bands.band_structure(gp.fcc(A, RHO), "GX"),

@@ -385,3 +385,14 @@ def test_band_yaml_does_not_overwrite_or_write_into_missing_directory(bands, tmp
         write_band_yaml(bands, tmp_path / "missing" / "band.yaml")
     with pytest.raises(GranphonError, match="unit"):
         write_band_yaml(bands, tmp_path / "b2.yaml", unit="THz?")
+
+
+def test_phonopy_eigenvalues_are_checked_even_past_the_exactness_test(fcc, monkeypatch):
+    """The last guard of to_phonopy: with the exactness test switched off, supercell=1
+    (every contact folds onto the bead's own image; its frequencies were up to 66 % of
+    the top frequency off) is still refused, by phonopy's eigenvalues at a generic q."""
+    import granphon.io.phonopy.force_constants as fcmod
+
+    monkeypatch.setattr(fcmod, "_is_exact", lambda *args, **kwargs: True)
+    with pytest.raises(GranphonError, match="shortest vectors do not reproduce"):
+        to_phonopy(fcc, supercell=1)

@@ -41,8 +41,12 @@ phonopy folds the force constants into a supercell and, for every pair, uses the
 shortest vectors between the two atoms under the supercell's periodicity.  The
 result is exact only if every contact vector is the *unique* shortest vector of
 its class (multiplicity 1): :func:`minimal_supercell` chooses the smallest
-diagonal supercell with that property, and :func:`to_phonopy` checks phonopy's
-own multiplicities for every non-zero force-constant block.
+diagonal supercell with that property; a supercell given by the user passes the
+same test (:func:`check_supercell`: integers >= 1, a positive determinant, and no
+contact folding onto a bead's own image or onto another contact of the bead; the
+message gives the smallest exact one).  :func:`to_phonopy` then checks phonopy's
+own multiplicities for every non-zero force-constant block and phonopy's
+eigenvalues at a generic q against granphon's ``omega^2``.
 
 Guards
 ------
@@ -80,7 +84,7 @@ Layout
 from ..band_yaml import read_band_yaml, write_band_yaml
 from ..pseudo import PSEUDO_SYMBOLS
 from .bridge import HZ_FACTOR, SYMPREC, k_to_q, pseudo_atoms, q_to_k, to_phonopy
-from .force_constants import minimal_supercell, supercell_force_constants
+from .force_constants import check_supercell, minimal_supercell, supercell_force_constants
 from .guarded import GranularPhonopy
 
 __all__ = [
@@ -89,6 +93,7 @@ __all__ = [
     "to_phonopy",
     "pseudo_atoms",
     "minimal_supercell",
+    "check_supercell",
     "supercell_force_constants",
     "k_to_q",
     "q_to_k",
