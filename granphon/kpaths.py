@@ -120,7 +120,7 @@ def _string_path(cell, path: str, npoints: int):
     """A BandPath (scaled cell) from an ASE special-point string or "auto"."""
     from ase.dft.kpoints import parse_path_string
 
-    spec = path.strip()
+    spec = "".join(path.split())  # "G X W" is "GXW"
     lat = _lattice(cell)
     if spec.lower() == "auto":
         if lat is None:

@@ -439,3 +439,10 @@ def test_edge_long_wavelength_takes_one_model_name_or_a_comma_separated_string()
     assert one.models == ["enhanced"]
     assert _lw(models="cosserat, enhanced").models == ["cosserat", "enhanced"]
     assert one.branches["enhanced"][3].omega0 == listed.branches["enhanced"][3].omega0
+
+
+def test_edge_path_string_with_spaces_is_the_same_path():
+    crystal = _paper()
+    spaced = crystal.band_structure(" G X W ", 9)
+    assert spaced.tick_labels == ["G", "X", "W"]
+    assert np.array_equal(spaced.kpts, crystal.band_structure("GXW", 9).kpts)
