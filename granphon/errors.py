@@ -1,14 +1,25 @@
 """granphon's own exception type.
 
 Every check on user input raises :class:`GranphonError`, a :class:`ValueError`,
-whose message names the problem and the fix.
+whose message names the problem and the fix.  Answers that are right but easy to
+misread (a packing with mechanisms, a continuum model that misses lattice branches)
+come with a :class:`GranphonWarning`.
 """
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["GranphonError", "ReadOnlyError", "check_positive", "check_nonnegative", "check_int"]
+__all__ = [
+    "GranphonError",
+    "ReadOnlyError",
+    "GranphonWarning",
+    "MechanismWarning",
+    "LongWaveWarning",
+    "check_positive",
+    "check_nonnegative",
+    "check_int",
+]
 
 
 class GranphonError(ValueError):
@@ -18,6 +29,22 @@ class GranphonError(ValueError):
 class ReadOnlyError(GranphonError, AttributeError):
     """An attempt to change an immutable granphon object (also an AttributeError, as
     for any read-only attribute); the message says what to build instead."""
+
+
+class GranphonWarning(UserWarning):
+    """A valid input whose answer needs a word of explanation (the message gives it)."""
+
+
+class MechanismWarning(GranphonWarning):
+    """The packing has mechanisms: zero-frequency branches at k != 0 (free rotations,
+    beads held by too few contacts, parts that do not touch); see
+    :func:`granphon.mechanisms.zero_mode_report`."""
+
+
+class LongWaveWarning(GranphonWarning):
+    """More branches leave omega = 0 in the lattice than in a continuum model (gear
+    modes of a frictional packing have no continuum counterpart); see
+    :func:`granphon.longwave.long_wave_branches`."""
 
 
 def _as_float(name: str, value) -> float:

@@ -37,12 +37,19 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .dynamics import as_kpoints, mode_character, mode_labels
-from .errors import GranphonError
+from .errors import GranphonError, check_positive
 
 if TYPE_CHECKING:
     from .crystal import GranularCrystal
 
-__all__ = ["LongWaveBranches", "long_wave_branches", "long_wave_expansion", "zero_modes"]
+__all__ = [
+    "LongWaveBranches",
+    "LongWaveTensor",
+    "long_wave_branches",
+    "long_wave_expansion",
+    "long_wave_tensor",
+    "zero_modes",
+]
 
 #: Eigenvalues of ``D(0)`` below this fraction of its largest one count as zero.
 ZERO_TOLERANCE = 1e-10
@@ -110,13 +117,94 @@ def zero_modes(crystal: GranularCrystal, tolerance: float = ZERO_TOLERANCE) -> n
     mechanisms add columns.  Zero means below ``tolerance`` times the largest
     eigenvalue.
     """
-    return _null_space(long_wave_expansion(crystal).d0, tolerance)
+    tolerance = _tolerance(tolerance)
+    lam, vec = np.linalg.eigh(long_wave_expansion(crystal).d0)
+    return vec[:, _is_zero(lam, tolerance)]
 
 
-def _null_space(d0: np.ndarray, tolerance: float) -> np.ndarray:
-    lam, vec = np.linalg.eigh(d0)
-    scale = max(float(np.abs(lam).max()), 1e-300)
-    return vec[:, np.abs(lam) <= tolerance * scale]
+def _tolerance(tolerance: float) -> float:
+    tolerance = check_positive(
+        "tolerance (relative eigenvalue of D(0) that counts as zero)", tolerance
+    )
+    if tolerance >= 1:
+        raise GranphonError(
+            f"tolerance must be below 1 (relative to the largest eigenvalue), got {tolerance!r}"
+        )
+    return tolerance
+
+
+def _is_zero(lam: np.ndarray, tolerance: float) -> np.ndarray:
+    return np.abs(lam) <= tolerance * max(float(np.abs(lam).max()), 1e-300)
+
+
+@dataclass(frozen=True)
+class LongWaveTensor:
+    """``omega^2 = q^2 eig Gamma(n) + O(q^3)`` on a basis ``P`` of zero modes of ``D(0)``.
+
+    Attributes
+    ----------
+    basis : ndarray (6n, n0)
+        ``P``: orthonormal mass-weighted zero modes (columns).
+    gamma : ndarray (3, 3, n0, n0)
+        ``Gamma_cd`` in (m/s)^2, symmetric in ``(c, d)`` and in the last two axes;
+        ``Gamma(n) = sum_cd n_c n_d Gamma_cd`` (module docstring).
+    """
+
+    basis: np.ndarray
+    gamma: np.ndarray
+
+    def matrix(self, directions: np.ndarray) -> np.ndarray:
+        """``Gamma(n)`` for unit directions (N, 3) -> (N, n0, n0)."""
+        return np.einsum("nc,nd,cdij->nij", directions, directions, self.gamma)
+
+
+def long_wave_tensor(
+    crystal: GranularCrystal,
+    tolerance: float = ZERO_TOLERANCE,
+    basis: np.ndarray | None = None,
+) -> LongWaveTensor:
+    """The long-wave tensor ``Gamma_cd`` on the zero modes of ``D(0)`` (or on ``basis``,
+    an orthonormal set of them, e.g. the rigid translations).
+
+    Raises
+    ------
+    GranphonError
+        The zero modes couple at first order in ``k`` (an unstable packing).
+    """
+    tolerance = _tolerance(tolerance)
+    exp = long_wave_expansion(crystal)
+    lam0, vec0 = np.linalg.eigh(exp.d0)
+    zero = _is_zero(lam0, tolerance)
+    P = vec0[:, zero] if basis is None else basis
+    first = np.einsum("xi,cxy,yj->cij", P, exp.r, P)
+    second = np.einsum("xi,cdxy,yj->cdij", P, exp.s, P)
+    scale = max(float(np.abs(second).max()), 1e-300)
+    if np.abs(first).max(initial=0.0) > 1e-6 * np.sqrt(scale * np.abs(exp.d0).max()):
+        raise GranphonError(
+            "the zero modes of D(0) couple at first order in k: the packing is unstable at "
+            "long wavelengths (check the contacts and stiffnesses)"
+        )
+    G = (vec0[:, ~zero] / lam0[~zero]) @ vec0[:, ~zero].T
+    RP = np.einsum("cxy,yj->cxj", exp.r, P)  # R_c P; R_c^T = -R_c
+    coupling = -np.einsum("cxi,xy,dyj->cdij", RP, G, RP)  # P^T R_c G R_d P
+    gamma = -0.5 * second + coupling
+    gamma = 0.5 * (gamma + gamma.transpose(1, 0, 2, 3))
+    gamma = 0.5 * (gamma + gamma.transpose(0, 1, 3, 2))
+    return LongWaveTensor(P, gamma)
+
+
+def eig_long_wave(tensor: LongWaveTensor, directions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Squared slopes ``c^2`` (N, n0) ascending and eigenvectors (N, n0, n0) of
+    ``Gamma(n)`` for unit ``directions`` (N, 3); a clearly negative eigenvalue (an
+    unstable packing) raises :class:`GranphonError`."""
+    lam, vec = np.linalg.eigh(tensor.matrix(directions))
+    scale = np.maximum(np.abs(lam).max(axis=1, initial=0.0, keepdims=True), 1e-300)
+    if np.any(lam < -1e-8 * scale):
+        raise GranphonError(
+            "the long-wave matrix on the zero modes of D(0) is not positive: the packing is "
+            "unstable against some long-wavelength deformation; check the contacts"
+        )
+    return np.clip(lam, 0.0, None), vec
 
 
 @dataclass(frozen=True)
@@ -139,6 +227,9 @@ class LongWaveBranches:
         ``L``, ``TR``, ``RT`` or ``R``.
     n_rigid : int
         Rigid translations among them (3 in a 3D-periodic packing).
+    description : str
+        Which direction is meant: ``"Cartesian (...)"`` or ``"[uvw] (conventional
+        cell) = Cartesian (...)"``.
     """
 
     direction: np.ndarray
@@ -149,6 +240,7 @@ class LongWaveBranches:
     axial: np.ndarray
     labels: np.ndarray
     n_rigid: int = 3
+    description: str = ""
 
     @property
     def n_zero(self) -> int:
@@ -161,7 +253,8 @@ class LongWaveBranches:
         return self.translational >= 0.5
 
     def __repr__(self) -> str:
-        rows = [f"long-wave branches along {np.round(self.direction, 4).tolist()}:"]
+        where = self.description or f"Cartesian {np.round(self.direction, 4).tolist()}"
+        rows = [f"long-wave branches along {where}:"]
         rows += [
             f"  {lab:<2}  {c:12.5g} m/s  translational {t:.3f}"
             for lab, c, t in zip(self.labels, self.speed, self.translational, strict=True)
@@ -181,18 +274,23 @@ def _unit(direction: ArrayLike) -> np.ndarray:
 
 def long_wave_branches(
     crystal: GranularCrystal,
-    direction: ArrayLike,
+    direction: ArrayLike | None = None,
     tolerance: float = ZERO_TOLERANCE,
+    *,
+    miller: str | ArrayLike | None = None,
 ) -> LongWaveBranches:
-    """Slopes and character of every branch leaving ``omega = 0`` along ``direction``.
+    """Slopes and character of every branch leaving ``omega = 0`` along a direction.
 
     Parameters
     ----------
     crystal : GranularCrystal
     direction : array_like (3,)
-        Cartesian propagation direction (any length).
+        Cartesian propagation direction (any length), in the packing's own frame.
     tolerance : float
-        Relative size of an eigenvalue of ``D(0)`` that counts as zero.
+        Relative size of an eigenvalue of ``D(0)`` that counts as zero (in (0, 1)).
+    miller : str or 3 (or 4) ints, keyword only
+        Instead of ``direction``: the crystal direction ``[uvw]`` of the conventional
+        cell (:func:`granphon.spacegroup.miller_direction`).
 
     Raises
     ------
@@ -200,38 +298,21 @@ def long_wave_branches(
         The first-order term ``P^T R(n) P`` does not vanish or ``Gamma`` has a
         negative eigenvalue: the packing is unstable at long wavelengths.
     """
+    from .spacegroup import resolve_direction
+
+    direction, described = resolve_direction(crystal.atoms, direction, miller)
     n = _unit(direction)
-    exp = long_wave_expansion(crystal)
-    P = _null_space(exp.d0, tolerance)
-    R = np.einsum("c,cxy->xy", n, exp.r)
-    S = np.einsum("c,d,cdxy->xy", n, n, exp.s)
-    first = P.T @ R @ P
-    second = P.T @ S @ P
-    scale = max(float(np.abs(second).max()), 1e-300)
-    if np.abs(first).max(initial=0.0) > 1e-6 * np.sqrt(scale * np.abs(exp.d0).max()):
-        raise GranphonError(
-            "the zero modes of D(0) couple at first order in k: the packing is unstable at "
-            "long wavelengths (check the contacts and stiffnesses)"
-        )
-    lam0, vec0 = np.linalg.eigh(exp.d0)
-    keep = np.abs(lam0) > tolerance * max(float(np.abs(lam0).max()), 1e-300)
-    G = (vec0[:, keep] / lam0[keep]) @ vec0[:, keep].T
-    gamma = -0.5 * second + P.T @ R @ G @ R @ P
-    gamma = 0.5 * (gamma + gamma.T)
-    lam, vec = np.linalg.eigh(gamma)
-    if np.any(lam < -1e-8 * max(float(np.abs(lam).max()), 1e-300)):
-        raise GranphonError(
-            "the long-wave matrix on the zero modes of D(0) is not positive: the packing is "
-            "unstable against some long-wavelength deformation; check the contacts"
-        )
-    pol = P @ vec
+    tensor = long_wave_tensor(crystal, tolerance)
+    lam, vec = eig_long_wave(tensor, n[None])
+    pol = tensor.basis @ vec[0]
     trans, longi, axial = (x[0] for x in mode_character(pol[None], n[None]))
     return LongWaveBranches(
         direction=n,
-        speed=np.sqrt(np.clip(lam, 0.0, None)),
+        speed=np.sqrt(lam[0]),
         polarization=pol,
         translational=trans,
         longitudinal=longi,
         axial=axial,
         labels=mode_labels(trans, longi, axial),
+        description=described,
     )

@@ -10,7 +10,11 @@ because its tolerances assume lengths of order one.  Built on that cell:
   (with the mesh checks :func:`as_mesh` and the folding :func:`grid_kpoints`);
 * :func:`seekpath_points`: seekpath's suggested band path in the user's orientation;
 * :func:`inversion_permutation`: the bead permutation of an inversion centre, which
-  lets :class:`granphon.dynamics.DynamicalMatrix` use the real eigensolver.
+  lets :class:`granphon.dynamics.DynamicalMatrix` use the real eigensolver;
+* :func:`conventional_cell` and :func:`miller_direction`: crystal directions
+  ``[uvw]`` (or hexagonal ``[uvtw]``) of the conventional cell as Cartesian vectors
+  in the user's own frame (:func:`resolve_direction` for the ``direction=`` /
+  ``miller=`` pair of the long-wave functions).
 
 Rotations of the beads are axial vectors while spglib's operations act on polar
 ones; the frequencies and the translational/rotational weights are invariant under
@@ -54,6 +58,10 @@ __all__ = [
     "irreducible_mesh",
     "seekpath_points",
     "inversion_permutation",
+    "conventional_cell",
+    "miller_direction",
+    "parse_miller",
+    "resolve_direction",
 ]
 
 
@@ -294,3 +302,138 @@ def inversion_permutation(atoms: Atoms) -> np.ndarray | None:
         if len(np.unique(perm[c])) == len(frac):
             return perm[c]
     return None
+
+
+def _conventional(atoms: Atoms, tolerance: float) -> tuple[np.ndarray, int]:
+    import spglib
+
+    cell = spglib_cell(atoms)
+    tolerance = _tolerance("tolerance", tolerance)
+    ds = _call_spglib(
+        spglib.get_symmetry_dataset,
+        cell,
+        symprec=tolerance,
+        what="find the conventional cell",
+        fix="give the direction as a Cartesian vector (direction=) instead",
+    )
+    conv = np.linalg.inv(ds.transformation_matrix).T @ np.asarray(atoms.cell, float)
+    return conv, int(ds.number)
+
+
+def conventional_cell(atoms: Atoms, tolerance: float = 1e-4) -> np.ndarray:
+    """The conventional cell of spglib's standardisation, as rows (3, 3) in m, expressed
+    in the packing's own Cartesian frame (``inv(P)^T @ cell`` with spglib's
+    transformation matrix ``P``; no rotation into spglib's standard orientation).
+
+    For the paper's FCC "layers" orientation the rows are the cube edges
+    ``a sqrt2 (1, 0, 0)``, ``a (0, 1, 1)``, ``a (0, -1, 1)`` (in some order); for HCP
+    the hexagonal ``a1, a2, c``.  ``tolerance`` is relative to the bead diameter.
+    """
+    return _conventional(atoms, tolerance)[0]
+
+
+def split_components(text: str) -> list[str]:
+    """``"1,1,1"``, ``"1 -1 0"``, ``"[111]"``, ``"(0.3, 0.5, 1)"`` -> its components as
+    strings (a run of 3 or 4 digits without separators is one digit each)."""
+    parts = text.strip().strip("[]()<>").replace(",", " ").split()
+    if len(parts) == 1 and parts[0].isdigit() and len(parts[0]) in (3, 4):
+        parts = list(parts[0])
+    return parts
+
+
+def parse_miller(uvw: str | ArrayLike) -> np.ndarray:
+    """Miller indices of a direction: 3 integers ``[uvw]`` or 4 ``[uvtw]`` (hexagonal),
+    as a sequence or a string ``"1,1,1"``, ``"1 -1 0"``, ``"[111]"`` (separators are
+    needed when an index is negative or has two digits)."""
+    try:
+        if isinstance(uvw, str):
+            arr = np.array([float(p) for p in split_components(uvw)])
+        else:
+            arr = np.asarray(uvw, float)
+    except (TypeError, ValueError):
+        arr = np.zeros(0)
+    if (
+        arr.shape not in ((3,), (4,))
+        or not np.all(np.isfinite(arr))
+        or np.any(arr != np.round(arr))
+    ):
+        raise GranphonError(
+            f"miller must be 3 integer indices [uvw] (or 4, [uvtw], for a hexagonal cell) of "
+            f"a direction in the conventional cell, e.g. '1,1,1' or '1,-1,0'; got {uvw!r}"
+        )
+    if not np.any(arr):
+        raise GranphonError(f"miller indices {uvw!r} are all zero: give a direction such as 1,0,0")
+    return arr.astype(int)
+
+
+def miller_label(uvw: ArrayLike) -> str:
+    """``[111]`` for small non-negative indices, ``[1,-1,0]`` otherwise."""
+    idx = [int(x) for x in np.asarray(uvw).ravel()]
+    compact = all(0 <= x <= 9 for x in idx)
+    return "[" + ("" if compact else ",").join(map(str, idx)) + "]"
+
+
+def miller_direction(atoms: Atoms, uvw: str | ArrayLike, tolerance: float = 1e-4) -> np.ndarray:
+    """Cartesian unit vector (3,) of the crystal direction ``[uvw]`` of the conventional
+    cell (:func:`conventional_cell`), in the packing's own frame.
+
+    ``uvw`` (see :func:`parse_miller`) may be four-index ``[uvtw]`` for a hexagonal or
+    trigonal cell (``t = -(u + v)``; ``[uvtw] = [u - t, v - t, w]``).  Example: for the
+    paper's FCC "layers" orientation ``[111]`` is ``(sqrt2, 1, 1)/2`` (or an equivalent
+    body diagonal), not the Cartesian ``(1, 1, 1)``.
+    """
+    idx = parse_miller(uvw)
+    conv, number = _conventional(atoms, tolerance)
+    if len(idx) == 4:
+        u, v, t, w = idx
+        if not 143 <= number <= 194:
+            raise GranphonError(
+                f"four-index miller {uvw!r} is for hexagonal cells, but this packing's space "
+                f"group is {number}: give three indices [uvw]"
+            )
+        if t != -(u + v):
+            raise GranphonError(
+                f"four-index miller [uvtw] = {uvw!r} needs t = -(u + v) = {-(u + v)}, got t = "
+                f"{t}: fix the third index, or give three indices [uvw]"
+            )
+        idx = np.array([u - t, v - t, w])
+    vec = idx @ conv
+    return vec / np.linalg.norm(vec)
+
+
+def resolve_direction(
+    atoms: Atoms, direction: ArrayLike | None, miller: str | ArrayLike | None
+) -> tuple[np.ndarray, str]:
+    """The propagation direction of ``direction=`` (Cartesian components, any length)
+    or ``miller=`` (conventional-cell indices, :func:`miller_direction`), exactly one
+    of them: ``(vector (3,), description)``; the description says which one is
+    meant, e.g. ``"Cartesian (1, 1, 1)"`` or
+    ``"[111] (conventional cell) = Cartesian (0.7071, 0.5, 0.5)"``.  A Cartesian
+    vector is returned as given (not normalised, not validated beyond its reading)."""
+    if (direction is None) == (miller is None):
+        raise GranphonError(
+            "give exactly one of direction= (Cartesian components, e.g. (1, 1, 1)) and "
+            "miller= (crystal indices [uvw] of the conventional cell, e.g. '1,1,1'; on the "
+            "command line --direction or --miller)"
+        )
+    if miller is not None:
+        unit = miller_direction(atoms, miller)
+        cart = ", ".join(f"{x:.4g}" for x in unit)
+        return (
+            unit,
+            f"{miller_label(parse_miller(miller))} (conventional cell) = Cartesian ({cart})",
+        )
+    if isinstance(direction, str):
+        try:
+            direction = [float(p) for p in split_components(direction)]
+        except ValueError:
+            raise GranphonError(
+                f"cannot read direction {direction!r}: give three Cartesian components, "
+                "e.g. '1,0,0' or '1,1,1'"
+            ) from None
+    d = np.asarray(direction)
+    try:
+        text = ", ".join(f"{float(x):.4g}" for x in np.ravel(d))
+    except (TypeError, ValueError):
+        text = repr(direction)
+    return d, f"Cartesian ({text})"

@@ -15,25 +15,37 @@ continuing branch.  The rotation works inside each degenerate subspace only, so 
 cost is one eigensolve with eigenvectors (about 2.5 times :meth:`omega`'s) and three
 matrix products per k-point.
 
-Long-wavelength acoustic limit (the method of long waves): expanding
-``D(k) = D_0 + D_1(k) + D_2(k)/2`` and eliminating every mode but the three rigid
-translations ``P`` (second-order perturbation theory, i.e. static condensation of
-the rotations and of the optical modes) gives ``omega^2 = eig Gamma(k)`` with the
-Christoffel-like tensor
+Long-wavelength limit (the method of long waves, :mod:`granphon.longwave`): expanding
+``D(k) = D_0 + D_1(k) + D_2(k)/2`` and eliminating every mode but the zero modes ``P``
+of ``D_0`` (second-order degenerate perturbation theory, i.e. static condensation of
+the rotations and of the optical modes) gives ``omega^2 = eig Gamma(k)`` with
 
-    Gamma(k) = P^T [D_2(k)/2 - D_1(k) D_0^+ D_1(k)] P = sum_cd Gamma_cd k_c k_d,
+    Gamma(k) = P^T [D_2(k)/2 - D_1(k) D_0^+ D_1(k)] P = sum_cd Gamma_cd k_c k_d.
 
-returned by :func:`acoustic_tensor` in (m/s)^2.  Its eigenvalues along a unit
-direction are the squared sound speeds (phase = group speed along ``k`` for
-``k -> 0``); the rotational coupling lowers the transverse speeds.  FCC in the
-paper's orientation along x: ``c_L = a sqrt((k_n + k_s)/m)`` (paper, eq.
-``eqdispdiscL``) and ``c_TR = a sqrt((k_n + k_s)/(2 m))`` (eq. ``eqdispdiscTR``),
-instead of ``a sqrt((k_n + 3 k_s)/(2 m))`` without the coupling; both are
-reproduced to round-off (``tests/test_velocity.py``).  Rolling and twisting
-stiffness do not enter (eqs. ``eqdispdiscLCOH``, ``eqdispdiscTRCOH``): a uniform
-rotation twists no contact.
+For an ordinary crystal ``P`` are the three rigid translations and ``Gamma`` is the
+Christoffel-like acoustic tensor returned by :func:`acoustic_tensor` in (m/s)^2.  A
+frictional packing whose contacts join two sublattices (diamond, zinc blende, rock
+salt of two sizes) has three more zero modes at ``k = 0``, "gear" modes in which
+touching beads counter-rotate; they mix with the translations at small ``k``, so
+:func:`sound_speeds`, :func:`phase_velocity` (long-wave limit),
+:func:`slowness_surface` and :func:`group_velocity` at ``k = 0`` solve the long-wave
+problem on the whole null space and report all ``n0`` branches that leave
+``omega = 0`` (``n0 = 3`` for ordinary crystals, 6 with gear modes; a mechanism adds
+branches of zero speed).  Projecting onto the translations alone, as a
+pseudo-inverse of ``D_0`` would, gives wrong speeds there; :func:`acoustic_tensor`,
+defined on the translations only, refuses such packings.
 
-Slowness surface: ``s(n) = n / c(n)`` (s/m) for the three acoustic branches; wave
+The eigenvalues of ``Gamma`` along a unit direction are the squared initial slopes
+``d omega / d|k|`` (phase = group speed along ``k`` for ``k -> 0``); the rotational
+coupling lowers the transverse speeds.  FCC in the paper's orientation along x:
+``c_L = a sqrt((k_n + k_s)/m)`` (paper, eq. ``eqdispdiscL``) and
+``c_TR = a sqrt((k_n + k_s)/(2 m))`` (eq. ``eqdispdiscTR``), instead of
+``a sqrt((k_n + 3 k_s)/(2 m))`` without the coupling; both are reproduced to
+round-off (``tests/test_velocity.py``).  Rolling and twisting stiffness do not enter
+(eqs. ``eqdispdiscLCOH``, ``eqdispdiscTRCOH``) while only translations are zero
+modes: a uniform rotation twists no contact.
+
+Slowness surface: ``s(n) = n / c(n)`` (s/m) for the ``n0`` long-wave branches; wave
 (ray) surface: their group velocities ``v(n)`` (m/s) in the long-wave limit.
 """
 
@@ -45,8 +57,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .character import mode_character
 from .dynamics import DynamicalMatrix, as_kpoints
 from .errors import GranphonError, check_int
+from .longwave import eig_long_wave, long_wave_tensor
 
 if TYPE_CHECKING:
     from .crystal import GranularCrystal
@@ -128,63 +142,79 @@ def acoustic_tensor(crystal: GranularCrystal) -> np.ndarray:
     Returns
     -------
     ndarray (3, 3, 3, 3), real, symmetric in (c, d) and in (i, j).
+
+    Raises
+    ------
+    GranphonError
+        ``D(0)`` has zero modes besides the three translations (gear modes of a
+        frictional packing with two sublattices, or mechanisms): the tensor on the
+        translations alone would give wrong speeds.  Use :func:`sound_speeds` or
+        :func:`granphon.longwave.long_wave_branches`, which work on every zero mode.
     """
-    dyn = crystal.dynamics
-    zero = np.zeros(3)
-    dyn_0 = dyn.matrix(zero).real
-    # D_1(k) = sum_c k_c i R_c, R_c = sum_e b_ec H_e (real, antisymmetric): dD/dk_c(0) = i R_c
-    R_cxy = dyn.derivative(zero).imag
-    # D_2(k) = -sum_cd k_c k_d S_cd, S_cd = sum_e b_ec b_ed H_e: d^2D/dk_c dk_d(0) = -S_cd
-    S_cdxy = -dyn.derivative(zero, order=2).real
+    n0 = long_wave_tensor(crystal).basis.shape[1]
+    if n0 != 3:
+        raise GranphonError(
+            f"D(0) of this packing has {n0} zero modes, not only the 3 rigid translations "
+            "(gear modes: touching beads counter-rotating without sliding, as in frictional "
+            "diamond or rock salt of two sizes; or mechanisms), so no 3x3 acoustic tensor "
+            f"describes its long waves: use granphon.velocity.sound_speeds (all {n0} "
+            "branches) or granphon.longwave.long_wave_branches / long_wave_tensor"
+        )
     n = crystal.n_beads
-    dof = 6 * n
     mass = crystal.mass
-    P = np.zeros((dof, 3))
+    P = np.zeros((6 * n, 3))
     for a in range(3):
         P[6 * np.arange(n) + a, a] = np.sqrt(mass)
     P /= np.sqrt(mass.sum())
-    G = np.linalg.pinv(dyn_0, rcond=1e-10, hermitian=True)
-    Q = np.eye(dof) - P @ P.T
-    G = Q @ G @ Q
-    # Gamma_cd = P^T [-S_cd / 2 + R_c G R_d] P   (i R_c G i R_d = -R_c G R_d)
-    RP = np.einsum("cxy,yj->cxj", R_cxy, P)  # (3, dof, 3)
-    coupling = np.einsum("cxi,xy,dyj->cdij", RP, G, RP)  # P^T R_c^T G R_d P
-    # R_c^T = -R_c, so P^T R_c G R_d P = -coupling
-    second = np.einsum("xi,cdxy,yj->cdij", P, S_cdxy, P)
-    gamma = -0.5 * second - coupling
-    gamma = 0.5 * (gamma + gamma.transpose(1, 0, 2, 3))
-    gamma = 0.5 * (gamma + gamma.transpose(0, 1, 3, 2))
-    return gamma
+    return long_wave_tensor(crystal, basis=P).gamma
 
 
-def _acoustic(crystal, directions: np.ndarray):
-    """Speeds (N, 3) ascending, polarisations (N, 3, 3) (columns), group velocities
-    (N, 3, 3) [direction, branch, component] in the long-wave limit."""
-    gamma = acoustic_tensor(crystal)
-    A = np.einsum("nc,nd,cdij->nij", directions, directions, gamma)
-    lam, vec = np.linalg.eigh(A)
-    scale = np.max(np.abs(lam), axis=1, keepdims=True)
-    if np.any(lam < -1e-9 * scale):
-        raise GranphonError(
-            "the long-wave acoustic tensor is not positive: the packing is unstable against "
-            "some homogeneous strain; check the contacts and stiffnesses"
-        )
-    c = np.sqrt(np.clip(lam, 0, None))
+def _acoustic(crystal: GranularCrystal, directions: np.ndarray):
+    """Long-wave limit along unit ``directions`` (N, 3) on every zero mode of ``D(0)``:
+    speeds (N, n0) ascending, mass-weighted polarisations (N, 6n, n0) (columns),
+    group velocities (N, n0, 3) [direction, branch, component]."""
+    tensor = long_wave_tensor(crystal)
+    lam, vec = eig_long_wave(tensor, directions)
+    c = np.sqrt(lam)
     # v_c = sum_d e^T Gamma_cd e n_d / c  (degenerate sets: rotate along n, diagonal anyway)
-    num = np.einsum("nib,cdij,njb,nd->nbc", vec, gamma, vec, directions)
+    num = np.einsum("nib,cdij,njb,nd->nbc", vec, tensor.gamma, vec, directions)
     with np.errstate(invalid="ignore", divide="ignore"):
         v = np.where(c[:, :, None] > 0, num / c[:, :, None], 0.0)
-    return c, vec, v
+    return c, np.einsum("xi,nib->nxb", tensor.basis, vec), v
 
 
-def sound_speeds(crystal: GranularCrystal, direction: ArrayLike) -> np.ndarray:
-    """Long-wavelength sound speeds (m/s) of the three acoustic branches along
-    ``direction`` (..., 3) (any length) -> (..., 3), ascending (for FCC along a
-    four-fold axis: TR, TR, L)."""
+def sound_speeds(
+    crystal: GranularCrystal,
+    direction: ArrayLike | None = None,
+    *,
+    miller: str | ArrayLike | None = None,
+) -> np.ndarray:
+    """Long-wavelength speeds (m/s) of every branch leaving ``omega = 0``, ascending.
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    direction : array (..., 3)
+        Cartesian propagation directions (any length), in the packing's own frame.
+    miller : str or 3 (or 4) ints, keyword only
+        Instead of ``direction``: one crystal direction ``[uvw]`` of the conventional
+        cell (:func:`granphon.spacegroup.miller_direction`).
+
+    Returns
+    -------
+    ndarray (..., n0)
+        ``n0`` = number of zero modes of ``D(0)``: 3 for an ordinary crystal (for FCC
+        along a four-fold axis: TR, TR, L), 6 with gear modes (frictional diamond,
+        rock salt of two sizes); see :func:`granphon.longwave.long_wave_branches` for
+        the character of each branch.
+    """
+    from .spacegroup import resolve_direction
+
+    direction, _ = resolve_direction(crystal.atoms, direction, miller)
     d = as_kpoints(direction, "direction")
     dirs = _direction(d, d.shape)
     c, _, _ = _acoustic(crystal, dirs)
-    return c.reshape(d.shape[:-1] + (3,))
+    return c.reshape(d.shape[:-1] + (c.shape[1],))
 
 
 def phase_velocity(
@@ -198,12 +228,13 @@ def phase_velocity(
     direction : array (..., 3)
         Propagation directions (any length).
     wavenumber : float or array (...), optional
-        ``|k|`` in rad/m.  Omitted: the long-wavelength limit of the three acoustic
-        branches, (..., 3) ascending (:func:`sound_speeds`).
+        ``|k|`` in rad/m.  Omitted: the long-wavelength limit of every branch leaving
+        ``omega = 0``, (..., n0) ascending (:func:`sound_speeds`; ``n0 = 3`` for an
+        ordinary crystal, 6 with gear modes).
 
     Returns
     -------
-    ndarray (..., 3) without ``wavenumber``; (..., 6n) with it (all branches, in
+    ndarray (..., n0) without ``wavenumber``; (..., 6n) with it (all branches, in
     ascending frequency).
     """
     if wavenumber is None:
@@ -231,8 +262,8 @@ def group_velocity(
         Cartesian wave vectors, rad/m.
     direction : array (3,) or (..., 3), optional
         Direction used to resolve degenerate branches (default ``k``); required where
-        ``k = 0``, where the acoustic velocities are the long-wavelength limit along
-        it.
+        ``k = 0``, where the velocities of the ``n0`` branches leaving ``omega = 0``
+        (3 translations, and gear modes if any) are the long-wavelength limit along it.
 
     Returns
     -------
@@ -268,13 +299,14 @@ def group_velocity(
         )
     if np.any(at_gamma):
         _, _, v_ac = _acoustic(crystal, dirs[at_gamma])
-        out[at_gamma, :3] = v_ac
+        out[at_gamma, : v_ac.shape[1]] = v_ac
     return out.reshape(k.shape[:-1] + (nb, 3))
 
 
 @dataclass
 class SlownessSurface:
-    """Long-wavelength slowness and wave surfaces of the three acoustic branches.
+    """Long-wavelength slowness and wave surfaces of the ``n0`` branches leaving
+    ``omega = 0`` (3 acoustic branches for an ordinary crystal; with gear modes 6).
 
     Attributes
     ----------
@@ -284,14 +316,19 @@ class SlownessSurface:
         Angle in the plane (rad) from its first in-plane axis, if sampled in a plane.
     plane_axes : ndarray (2, 3)
         The two orthonormal in-plane axes.
-    phase_speed : ndarray (N, 3)
+    phase_speed : ndarray (N, n0)
         Sound speeds ``c(n)`` in m/s, ascending per direction.
-    slowness : ndarray (N, 3, 3)
-        Slowness vectors ``n / c`` (s/m), [direction, branch, component].
-    group_velocity : ndarray (N, 3, 3)
+    slowness : ndarray (N, n0, 3)
+        Slowness vectors ``n / c`` (s/m), [direction, branch, component]; ``inf``
+        where a branch has zero initial slope (it starts quadratically, as some gear
+        branches do along symmetry axes, or is a mechanism).
+    group_velocity : ndarray (N, n0, 3)
         Energy (ray) velocities in m/s, [direction, branch, component]: the wave surface.
-    longitudinal : ndarray (N, 3)
-        ``(n . polarisation)^2`` of each branch (1 for pure L, 0 for pure transverse).
+    longitudinal : ndarray (N, n0)
+        Share of the translation along ``n`` (1 for pure L, 0 for pure transverse).
+    translational : ndarray (N, n0)
+        Share of the kinetic energy in translation (1 for an acoustic branch of an
+        ordinary crystal; gear branches are partly rotational).
     """
 
     directions: np.ndarray
@@ -301,6 +338,7 @@ class SlownessSurface:
     slowness: np.ndarray
     group_velocity: np.ndarray
     longitudinal: np.ndarray
+    translational: np.ndarray | None = None
 
 
 _PLANES = {"xy": ((1, 0, 0), (0, 1, 0)), "xz": ((1, 0, 0), (0, 0, 1)), "yz": ((0, 1, 0), (0, 0, 1))}
@@ -309,7 +347,7 @@ _PLANES = {"xy": ((1, 0, 0), (0, 1, 0)), "xz": ((1, 0, 0), (0, 0, 1)), "yz": ((0
 def slowness_surface(
     crystal: GranularCrystal, plane: str | ArrayLike = "xy", npoints: int = 361
 ) -> SlownessSurface:
-    """Slowness and wave surfaces of the acoustic branches in a plane of directions.
+    """Slowness and wave surfaces of the long-wave branches in a plane of directions.
 
     Parameters
     ----------
@@ -336,11 +374,14 @@ def slowness_surface(
             e1 = np.cross(nrm, trial)
             e1 /= np.linalg.norm(e1)
             e2 = np.cross(nrm, e1)
-        elif arr.shape == (2, 3) and np.all(np.isfinite(arr)):
+        elif arr.shape == (2, 3) and np.all(np.isfinite(arr)) and np.linalg.norm(arr[0]) > 0:
             e1 = arr[0] / np.linalg.norm(arr[0])
             e2 = arr[1] - (arr[1] @ e1) * e1
-            if np.linalg.norm(e2) < 1e-12:
-                raise GranphonError("the two in-plane axes are parallel: give independent ones")
+            if np.linalg.norm(e2) < 1e-12 * max(np.linalg.norm(arr[1]), 1e-300):
+                raise GranphonError(
+                    "plane: the two in-plane axes are parallel (or the second is zero): give "
+                    "two independent non-zero axes"
+                )
             e2 /= np.linalg.norm(e2)
         else:
             raise GranphonError(
@@ -350,9 +391,9 @@ def slowness_surface(
     theta = np.linspace(0, 2 * np.pi, npoints)
     n = np.cos(theta)[:, None] * e1 + np.sin(theta)[:, None] * e2
     c, pol, v = _acoustic(crystal, n)
-    with np.errstate(divide="ignore"):
-        slow = n[:, None, :] / c[:, :, None]
-    longitudinal = np.einsum("nc,ncb->nb", n, pol) ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slow = np.where(c[:, :, None] > 0, n[:, None, :] / c[:, :, None], np.inf)
+    translational, longitudinal, _ = mode_character(pol, n)
     return SlownessSurface(
         directions=n,
         angle=theta,
@@ -361,4 +402,5 @@ def slowness_surface(
         slowness=slow,
         group_velocity=v,
         longitudinal=longitudinal,
+        translational=translational,
     )

@@ -220,3 +220,88 @@ def test_supercell_group_velocity_is_the_gradient_of_omega_and_costs_few_eigenso
     # reference is an eigh, which a loaded machine slows down as much as the velocity.
     matrices = big.dynamical_matrix(k)
     assert best(lambda: group_velocity(big, k)) < 6 * best(lambda: np.linalg.eigh(matrices))
+
+
+# --- gear modes (issue 9): every branch leaving omega = 0, not only the translations ----
+def _diamond():
+    from ase.build import bulk
+    from conftest import PAPER_LAW, RHO
+
+    atoms = bulk("C", "diamond", a=4 * A / np.sqrt(3))
+    return GranularCrystal(granphon.make_packing(atoms, diameter=A, density=RHO), PAPER_LAW)
+
+
+def _rocksalt_two_sizes():
+    from ase import Atoms
+
+    d1, d2 = 2e-3, 1e-3
+    a = (d1 + d2) / 2
+    cell = np.array([[0, a, a], [a, 0, a], [a, a, 0]])
+    atoms = Atoms("NaCl", positions=[[0, 0, 0], [a, 0, 0]], cell=cell, pbc=True)
+    atoms = granphon.make_packing(atoms, diameter=[d1, d2], density=2500.0)
+    return GranularCrystal(atoms, granphon.HertzMindlin(69e9, 0.3, 2e-3))
+
+
+@pytest.fixture(scope="module")
+def gear_crystals():
+    return {"diamond": _diamond(), "rocksalt": _rocksalt_two_sizes()}
+
+
+def _zero_count_at_gamma(crystal):
+    """Zero frequencies at k = 0 from the general solver (independent of granphon.longwave)."""
+    w = crystal.omega(np.zeros(3))
+    return int(np.sum(w < 1e-6 * w.max()))
+
+
+def _slopes(crystal, n, nz, qa=4e-3):
+    """omega(q n)/q of the nz lowest branches at q and q/2, Richardson-extrapolated."""
+    n = np.asarray(n, float) / np.linalg.norm(n)
+    s1, s2 = (crystal.omega(q / A * n)[:nz] / (q / A) for q in (qa, qa / 2))
+    return (4 * s2 - s1) / 3
+
+
+@pytest.mark.parametrize("name", ["diamond", "rocksalt"])
+def test_gear_mode_crystals_report_every_long_wave_branch(name, gear_crystals):
+    """Frictional diamond along (0.3, -0.5, 0.8): the six branch slopes are 46.18,
+    74.47, 122.0, 200.7, 281.6, 341.7 m/s (omega(qn)/q of the general solver); the
+    former projection on the translations gave three speeds of about 166-247 m/s."""
+    crystal = gear_crystals[name]
+    nz = _zero_count_at_gamma(crystal)
+    assert nz == 6
+    dirs = np.array([[0.3, -0.5, 0.8], [1.0, 0.2, 0.1], [0.2, 0.5, -0.7]])
+    c = sound_speeds(crystal, dirs)
+    assert c.shape == (3, 6)
+    ref = np.stack([_slopes(crystal, d, nz) for d in dirs])
+    np.testing.assert_allclose(c, ref, rtol=1e-6)
+    np.testing.assert_allclose(phase_velocity(crystal, dirs), c, rtol=1e-14)
+    if name == "diamond":
+        np.testing.assert_allclose(c[0], [46.18, 74.47, 122.0, 200.7, 281.6, 341.7], rtol=5e-4)
+
+
+def test_gear_mode_group_velocity_at_gamma_is_the_limit_of_small_k(gear_crystals):
+    crystal = gear_crystals["diamond"]
+    n = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+    v0 = group_velocity(crystal, np.zeros(3), direction=n)
+    # Hellmann-Feynman velocities of the general solver at k = q n, q -> 0 (error O(q^2))
+    v1, v2 = (group_velocity(crystal, q / A * n) for q in (2e-3, 1e-3))
+    ref = (4 * v2 - v1) / 3
+    np.testing.assert_allclose(v0[:6], ref[:6], rtol=0, atol=2e-6 * np.abs(ref[:6]).max())
+    # optical modes at Gamma carry no energy
+    assert np.abs(v0[6:]).max() < 1e-9 * np.abs(v0[:6]).max()
+
+
+def test_gear_mode_slowness_surface_has_all_branches(gear_crystals):
+    crystal = gear_crystals["rocksalt"]
+    s = slowness_surface(crystal, plane=[0.2, 0.3, 1.0], npoints=7)
+    assert s.phase_speed.shape == (7, 6) and s.group_velocity.shape == (7, 6, 3)
+    for d, c in zip(s.directions[:3], s.phase_speed[:3], strict=True):
+        np.testing.assert_allclose(c, _slopes(crystal, d, 6), rtol=1e-6)
+    # rock salt: three pure gear branches (rotations) and three translational ones
+    np.testing.assert_allclose(np.sort(s.translational, axis=1), [[0] * 3 + [1] * 3] * 7, atol=1e-9)
+    proj = np.einsum("nc,nbc->nb", s.directions, s.group_velocity)
+    np.testing.assert_allclose(proj, s.phase_speed, rtol=1e-10)
+
+
+def test_acoustic_tensor_refuses_gear_modes_and_names_the_alternative(gear_crystals):
+    with pytest.raises(GranphonError, match="gear modes.*sound_speeds"):
+        acoustic_tensor(gear_crystals["diamond"])

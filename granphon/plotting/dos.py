@@ -119,9 +119,13 @@ def plot_slowness(surface, ax=None, kind: str = "slowness"):
     if ax is None:
         _, ax = plt.subplots(figsize=(5.2, 5.2))
     e1, e2 = surface.plane_axes
+    nb = surface.phase_speed.shape[1]  # 3, or 6 with gear modes
     names = ("slow transverse", "fast transverse", "quasi-longitudinal")
     colors = (LABEL_COLORS["TR"], "#56B4E9", LABEL_COLORS["L"])
-    for b in range(3):
+    if nb != 3:
+        names = tuple(f"long-wave branch {b + 1}" for b in range(nb))
+        colors = tuple(f"C{b}" for b in range(nb))
+    for b in range(nb):
         if kind == "slowness":
             vec = surface.slowness[:, b] * 1e3  # ms/m
         elif kind == "wave":
