@@ -104,3 +104,112 @@ def test_direction_must_be_one_nonzero_vector():
         long_wave_branches(crystal, (0, 0, 0))
     with pytest.raises(gp.GranphonError, match="one 3-vector"):
         long_wave_branches(crystal, np.ones((2, 3)))
+
+
+# --- continuum.long_wavelength pairs by the null-space analysis (issue 9) ---------------
+def _richardson_slopes(crystal, n, count, qa=4e-3):
+    n = np.asarray(n, float) / np.linalg.norm(n)
+    s1, s2 = (crystal.omega(q / A * n)[:count] / (q / A) for q in (qa, qa / 2))
+    return (4 * s2 - s1) / 3
+
+
+@pytest.mark.parametrize("direction", [(1, 0, 0), (0.2, 0.5, -0.7)])
+def test_long_wavelength_of_rocksalt_two_sizes_pairs_gear_modes(direction):
+    """Frictional rock salt of 2 mm and 1 mm beads: six branches leave omega = 0; the
+    three translational ones are paired with the continuum's acoustic branches, the
+    three gear branches have no counterpart (formerly a gear branch was reported as
+    an "acoustic" speed ~0 labelled R and the L branch was dropped)."""
+    from granphon.continuum import long_wavelength
+    from granphon.errors import LongWaveWarning
+
+    crystal = rocksalt_crystal()
+    w0 = crystal.omega(np.zeros(3))
+    assert np.sum(w0 < 1e-6 * w0.max()) == 6  # general solver: 6 zero modes at Gamma
+    with pytest.warns(LongWaveWarning, match="no continuum counterpart"):
+        lw = long_wavelength(crystal, direction, models=("classical", "enhanced"))
+    disc = lw.branches["discrete"]
+    assert lw.n_long_wave == 6 and lw.unmatched == (6, 7, 8)
+    assert [b.kind for b in disc] == ["acoustic"] * 3 + ["optical"] * 3 + ["acoustic"] * 3
+    speeds = np.array([b.speed for b in disc[:3] + disc[6:]])
+    assert np.all(speeds >= 0)
+    ref = _richardson_slopes(crystal, direction, 6)
+    # (a gear branch of zero slope starts as omega ~ q^2: its omega/q tends to 0 as q)
+    np.testing.assert_allclose(np.sort(speeds), ref, rtol=1e-4, atol=1e-4 * ref.max())
+    # the paired acoustic branches are the translational ones: the classical model
+    # (translations only) has the same speeds
+    np.testing.assert_allclose(
+        [b.speed for b in disc[:3]], [b.speed for b in lw.branches["classical"]], rtol=1e-6
+    )
+    # optical branches start at a non-zero frequency of the lattice at k = 0
+    for b in disc[3:6]:
+        assert np.min(np.abs(w0[6:] - b.omega0)) < 1e-6 * b.omega0
+    assert "no continuum counterpart" in lw.table()
+    assert "(gear)" in lw.table("markdown")
+
+
+def test_long_wavelength_of_an_ordinary_crystal_has_no_unmatched_branch(recwarn):
+    from granphon.continuum import long_wavelength
+
+    lw = long_wavelength(gp.paper_crystal(), (0.3, -0.5, 0.8), models=("enhanced",))
+    assert lw.n_long_wave == 3 and lw.unmatched == () and len(lw.branches["discrete"]) == 6
+    assert "counterpart" not in lw.table()
+    assert not [w for w in recwarn if issubclass(w.category, gp.errors.GranphonWarning)]
+
+
+# --- crystal directions: Miller indices of the conventional cell (issue 9) ------------------
+def test_fcc_layers_miller_111_is_the_cube_diagonal_not_cartesian_111():
+    """The paper's "layers" orientation: Cartesian (1,1,1) splits the transverse speeds
+    (292.3 / 298.8 m/s); the crystal's [111] has a degenerate 293.9 m/s, as Cartesian
+    (1,1,1) of the cubic orientation."""
+    from granphon.velocity import sound_speeds
+
+    layers = gp.GranularCrystal(gp.fcc(A, RHO), PAPER_LAW)
+    cubic = gp.GranularCrystal(gp.fcc(A, RHO, orientation="cubic"), PAPER_LAW)
+    cart = sound_speeds(layers, (1, 1, 1))
+    assert abs(cart[1] - cart[0]) > 5.0  # split: not a three-fold axis
+    true = sound_speeds(cubic, (1, 1, 1))
+    np.testing.assert_allclose(true[0], true[1], rtol=1e-12)
+    np.testing.assert_allclose(sound_speeds(layers, miller="1,1,1"), true, rtol=1e-12)
+    np.testing.assert_allclose(true[:2], 293.93, rtol=1e-4)
+    lw = long_wave_branches(layers, miller=[1, 1, 1])
+    np.testing.assert_allclose(lw.speed, true, rtol=1e-12)
+    # the direction itself: the cube diagonal of the layers frame, (sqrt2, 0, 2)/sqrt6
+    # or an equivalent one: at 54.74 deg from x (the cube edge normal to the layers)
+    assert abs(abs(lw.direction[0]) - 1 / np.sqrt(3)) < 1e-12
+    assert lw.description.startswith("[111] (conventional cell) = Cartesian (")
+
+
+def test_long_wavelength_says_which_direction_is_meant():
+    from granphon.continuum import long_wavelength
+
+    crystal = gp.paper_crystal()
+    lw = long_wavelength(crystal, miller="1,1,1", models=("enhanced",))
+    speeds = [b.speed for b in lw.branches["discrete"][:3]]
+    np.testing.assert_allclose(speeds[0], speeds[1], rtol=1e-9)
+    assert "[111] (conventional cell)" in lw.description
+    assert long_wavelength(crystal, "1,1,1", models=()).description == "Cartesian (1, 1, 1)"
+
+
+def test_hexagonal_four_index_directions():
+    from granphon.spacegroup import conventional_cell, miller_direction
+
+    atoms = gp.hcp(A, RHO)
+    a1, a2, c = conventional_cell(atoms)
+    # [2-1-10] = [u - t, v - t, w] = [3, 0, 0]: along a1; [0001] along c; [01-10] = [1, 2, 0]
+    np.testing.assert_allclose(miller_direction(atoms, [2, -1, -1, 0]), a1 / np.linalg.norm(a1))
+    np.testing.assert_allclose(miller_direction(atoms, "0001"), c / np.linalg.norm(c))
+    v = a1 + 2 * a2
+    np.testing.assert_allclose(miller_direction(atoms, "0,1,-1,0"), v / np.linalg.norm(v))
+    assert abs(miller_direction(atoms, "0,1,-1,0") @ a1) < 1e-12  # [01-10] is normal to a1
+
+
+def test_cli_long_wavelength_miller(capsys):
+    from granphon.cli import main
+
+    assert main(["long-wavelength", "fcc", "--miller", "1,1,1", "--models", "enhanced"]) == 0
+    out = capsys.readouterr().out
+    assert "direction [111] (conventional cell) = Cartesian (" in out
+    rows = [r.split() for r in out.splitlines() if "c (m/s)" in r]
+    assert rows[0][4] == rows[1][4] == "293.929"  # degenerate transverse speed
+    assert main(["long-wavelength", "fcc", "--direction", "1,1,1", "--models", "enhanced"]) == 0
+    assert "direction Cartesian (1, 1, 1)" in capsys.readouterr().out

@@ -24,10 +24,19 @@ class Command:
     def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
         g = parser.add_argument_group("comparison")
-        g.add_argument(
+        which = g.add_mutually_exclusive_group()
+        which.add_argument(
             "--direction",
-            default="1,0,0",
-            help="Cartesian propagation direction, e.g. 1,0,0 or 1,1,1 (any length)",
+            default=None,
+            help="Cartesian propagation direction in the packing's own frame, e.g. 1,0,0 "
+            "(any length; default 1,0,0). For fcc ('layers' orientation: x normal to the "
+            "square layers) Cartesian 1,1,1 is not the crystal's [111]: use --miller",
+        )
+        which.add_argument(
+            "--miller",
+            default=None,
+            help="crystal direction [uvw] of the conventional cell, e.g. 1,1,1 or 1,-1,0 "
+            "(hexagonal cells also [uvtw], e.g. 2,-1,-1,0); exclusive with --direction",
         )
         g.add_argument(
             "--models",
@@ -44,15 +53,23 @@ class Command:
 
     @staticmethod
     def run(args: argparse.Namespace) -> int:
+        import warnings
+
         from granphon.continuum import long_wavelength
+        from granphon.errors import LongWaveWarning
 
         crystal = crystal_from_args(args)
         names = [n.strip() for n in args.models.split(",") if n.strip()]
-        lw = long_wavelength(crystal, args.direction, models=names, ka_max=args.ka_max)
+        direction = args.direction if args.direction or args.miller else "1,0,0"
+        with warnings.catch_warnings():  # the table carries the note
+            warnings.simplefilter("ignore", LongWaveWarning)
+            lw = long_wavelength(
+                crystal, direction, models=names, ka_max=args.ka_max, miller=args.miller
+            )
         c = crystal.contact
-        d = ", ".join(f"{x:.4g}" for x in lw.direction)
         print(
-            f"# {args.lattice}, direction ({d}), a = {lw.diameter:.4g} m, k_n = {c.k_n:.5g} "
+            f"# {args.lattice}, direction {lw.description}, a = {lw.diameter:.4g} m, "
+            f"k_n = {c.k_n:.5g} "
             f"N/m, k_s = {c.k_s:.5g} N/m, g_b = {c.g_b:.4g}, g_t = {c.g_t:.4g} N m/rad"
         )
         print(lw.table("markdown" if args.markdown else "text"))

@@ -11,12 +11,27 @@ small ``k = q n`` (``q a`` up to ``ka_max``) and fitted by polynomials in ``q^2`
   ``eqLWenhRT``, ``eqLWenhR``: FCC along x has ``beta_RT = -11/320``,
   ``beta_R = -10/320``).
 
-Branches are followed by sorting within the acoustic and the optical groups (no
-crossings at these small ``k``) and each continuum branch is paired with a discrete one
-by the overlap of their mass-weighted polarisations ``(sqrt(rho) U, sqrt(J) W)`` at the
-smallest ``k`` (for a cell of several beads, the discrete polarisation is projected on
-the in-phase motion of the beads; its optical branches are the three with the largest
-in-phase rotation).
+The discrete branches that leave ``omega = 0`` are those of the null-space analysis
+:func:`granphon.longwave.long_wave_branches`: the three translations and, in a
+frictional packing whose contacts join two sublattices (diamond, rock salt of two
+sizes), three gear modes (touching beads counter-rotate).  The continuum models know
+three acoustic branches only, so the discrete branches are ordered
+
+* 0-2: the three long-wave branches with the largest in-phase translation (the
+  counterparts of the continuum's acoustic branches), by ascending speed;
+* 3-5: among the other (optical) branches, the three with the largest in-phase
+  rotation (the counterparts of the micropolar spin branches);
+* 6 onwards: further long-wave branches (gear modes), which no continuum model has:
+  they are listed in :attr:`LongWavelength.unmatched`, noted under the table, and a
+  :class:`granphon.errors.LongWaveWarning` says so.
+
+Branches are followed by sorting within each group (no crossings at these small
+``k``) and each continuum branch is paired with a discrete one by the overlap of
+their mass-weighted polarisations ``(sqrt(rho) U, sqrt(J) W)`` at the smallest ``k``
+(for a cell of several beads, the discrete polarisation is projected on the in-phase
+motion of the beads).  A discrete long-wave branch of zero initial slope (it starts
+quadratically, as some gear branches do along symmetry axes) has ``speed = 0`` exactly
+and ``beta = nan``.
 """
 
 from __future__ import annotations
@@ -25,9 +40,12 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..dynamics import as_kpoints
-from ..errors import GranphonError
+from ..errors import GranphonError, LongWaveWarning
+from ..longwave import long_wave_branches
+from ..spacegroup import resolve_direction, split_components
 from .models import ContinuumInstabilityWarning, model
 
 __all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction", "DEFAULT_MODELS"]
@@ -35,16 +53,12 @@ __all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction"
 DEFAULT_MODELS = ("classical", "cosserat", "enhanced", "second-gradient")
 
 
-def parse_direction(direction) -> np.ndarray:
+def parse_direction(direction: str | ArrayLike) -> np.ndarray:
     """A propagation direction: array-like (3,) or a string ``"1,0,0"`` / ``"110"``
     (Cartesian components) -> unit vector (3,).  Zero length raises GranphonError."""
     if isinstance(direction, str):
-        text = direction.strip().strip("[]()")
-        parts = text.replace(",", " ").split()
-        if len(parts) == 1 and len(parts[0]) == 3 and parts[0].isdigit():
-            parts = list(parts[0])
         try:
-            direction = [float(p) for p in parts]
+            direction = [float(p) for p in split_components(direction)]
         except ValueError:
             raise GranphonError(
                 f"cannot read direction {direction!r}: give three Cartesian components, "
@@ -105,11 +119,22 @@ class LongWavelength:
     diameter : float
         Bead diameter ``a`` (m) used to normalise ``beta``.
     branches : dict
-        ``{"discrete": [BranchLimit x 6], model_name: [BranchLimit x 6 or 3], ...}``;
-        entry ``b`` of every model is paired with discrete branch ``b`` (acoustic
-        0-2 by ascending speed, optical 3-5 by ascending discrete ``omega``).
+        ``{"discrete": [BranchLimit x (3 + n_long_wave)], model_name: [BranchLimit x 6
+        or 3], ...}``; entry ``b`` of every model is paired with discrete branch ``b``
+        (acoustic 0-2 by ascending speed, optical 3-5 by ascending discrete ``omega``);
+        discrete entries 6 onwards are long-wave branches without a continuum
+        counterpart (gear modes; module docstring).
     ka : ndarray
         The sampled ``q a`` values.
+    description : str
+        Which direction is meant: ``"Cartesian (...)"`` or ``"[uvw] (conventional
+        cell) = Cartesian (...)"``.
+    n_long_wave : int
+        Number of discrete branches leaving ``omega = 0`` (3, or 6 with gear modes);
+        the continuum models have 3.
+    unmatched : tuple of int
+        Indices in ``branches["discrete"]`` of the long-wave branches that no
+        continuum model has (empty for an ordinary crystal).
     """
 
     direction: np.ndarray
@@ -118,6 +143,21 @@ class LongWavelength:
     ka: np.ndarray
     lattice: str = ""
     extra: dict = field(default_factory=dict)
+    description: str = ""
+    n_long_wave: int = 3
+    unmatched: tuple[int, ...] = ()
+
+    def note(self) -> str:
+        """One sentence on discrete long-wave branches without continuum counterpart
+        (empty when there are none)."""
+        if not self.unmatched:
+            return ""
+        idx = ", ".join(str(b) for b in self.unmatched)
+        return (
+            f"note: {self.n_long_wave} lattice branches leave omega = 0 but the continuum "
+            f"models have 3 acoustic branches: discrete branch(es) {idx} (gear modes, touching "
+            "beads counter-rotating) have no continuum counterpart"
+        )
 
     @property
     def models(self) -> list[str]:
@@ -147,22 +187,23 @@ class LongWavelength:
                     v = 0.0
                 return f"{v:.6g}{flag}"
 
-            tag = f"{b} {d.label}"
+            tag = f"{b} {d.label}" + (" (gear)" if b in self.unmatched else "")
             if d.kind == "acoustic":
                 rows.append([tag, "c (m/s)"] + [cell(n, "speed") for n in names])
                 rows.append([tag, "gamma"] + [cell(n, "beta") for n in names])
             else:
                 rows.append([tag, "omega0 (rad/s)"] + [cell(n, "omega0") for n in names])
                 rows.append([tag, "320 beta"] + [cell(n, "beta", 320.0) for n in names])
+        note = [self.note()] if self.unmatched else []
         if fmt == "markdown":
             lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
             lines += ["| " + " | ".join(r) + " |" for r in rows]
-            return "\n".join(lines)
+            return "\n".join(lines + ["", *note] if note else lines)
         widths = [max(len(str(x)) for x in col) for col in zip(head, *rows, strict=True)]
         line = "  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True))
         out = [line, "-" * len(line)]
         out += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
-        return "\n".join(out)
+        return "\n".join(out + note)
 
 
 def _fit(q, y, deg=2):
@@ -178,24 +219,29 @@ def _in_phase(vec: np.ndarray, n: int) -> np.ndarray:
     return vec.reshape(n, 6, -1).sum(axis=0) / np.sqrt(n)
 
 
-def _limits(q, omega, vec6, labels, rotational: bool, a: float, unstable=None):
-    """BranchLimit list for sampled omega (nq, nb) with groups acoustic 0-2, optical 3-."""
+def _limits(
+    q: np.ndarray,
+    omega: np.ndarray,
+    labels: np.ndarray,
+    a: float,
+    unstable: np.ndarray | None = None,
+    n_acoustic: int = 3,
+    flat: np.ndarray | None = None,
+) -> list[BranchLimit]:
+    """BranchLimit list for sampled omega (nq, nb): the first ``n_acoustic`` columns and
+    those from 6 on leave omega = 0 (acoustic), the others are optical; ``flat`` marks
+    branches of exactly zero initial slope."""
     out = []
     nb = omega.shape[1]
     for b in range(nb):
         bad = bool(unstable[:, b].any()) if unstable is not None else False
-        if b < 3:
+        if b < n_acoustic or b >= 6:
             c, c2 = _fit(q, omega[:, b] / q)
+            gamma = c2 / (c * a * a) if c != 0 else float("nan")
+            if flat is not None and flat[b]:
+                c, gamma = 0.0, float("nan")
             out.append(
-                BranchLimit(
-                    "acoustic",
-                    str(labels[b]),
-                    float(c),
-                    0.0,
-                    float(c2),
-                    float(c2 / (c * a * a)) if c != 0 else float("nan"),
-                    bad,
-                )
+                BranchLimit("acoustic", str(labels[b]), float(c), 0.0, float(c2), gamma, bad)
             )
         else:
             w0, w2 = _fit(q, omega[:, b])
@@ -206,6 +252,32 @@ def _limits(q, omega, vec6, labels, rotational: bool, a: float, unstable=None):
                 )
             )
     return out
+
+
+def _discrete(crystal, q: np.ndarray, n_hat: np.ndarray, a: float):
+    """Discrete branches in the order of the module docstring: (omega (nq, nb),
+    in-phase polarisations at the smallest k (6, nb), labels, flat mask, unmatched)."""
+    lwb = long_wave_branches(crystal, n_hat)
+    n0 = lwb.n_zero
+    dm = crystal.modes(q[:, None] * n_hat[None, :])
+    n = crystal.n_beads
+    inphase = np.stack([_in_phase(dm.eigenvectors[i], n) for i in range(len(q))])
+    weight = np.abs(inphase[0]) ** 2  # (6, 6n)
+    # long-wave branches = the n0 lowest (they start at 0); acoustic = the 3 most translational
+    acoustic = np.sort(np.argsort(-weight[:3, :n0].sum(axis=0))[:3])
+    extra = np.setdiff1d(np.arange(n0), acoustic)
+    rotw = (np.abs(inphase[:, 3:]) ** 2).sum(axis=1)  # (nq, 6n)
+    rotw[:, :n0] = -1.0
+    opt = np.sort(np.argsort(-rotw, axis=1)[:, :3], axis=1)
+    nq = len(q)
+    sel = np.concatenate([np.tile(acoustic, (nq, 1)), opt, np.tile(extra, (nq, 1))], axis=1)
+    omega = np.take_along_axis(dm.omega, sel, axis=1)
+    speed = np.concatenate([lwb.speed[acoustic], np.zeros(3), lwb.speed[extra]])
+    top = max(float(lwb.speed.max()), 1e-300)
+    flat = (speed <= 1e-6 * top) & ~np.isin(np.arange(len(speed)), [3, 4, 5])
+    ref6 = inphase[0][:, sel[0]]
+    unmatched = tuple(range(6, 6 + len(extra)))
+    return omega, ref6, dm.labels[0][sel[0]], flat, unmatched
 
 
 def _pair(ref6: np.ndarray, vec6: np.ndarray, groups) -> np.ndarray:
@@ -226,7 +298,13 @@ def _pair(ref6: np.ndarray, vec6: np.ndarray, groups) -> np.ndarray:
 
 
 def long_wavelength(
-    crystal, direction, models=DEFAULT_MODELS, ka_max: float = 0.04, npoints: int = 8
+    crystal,
+    direction: str | ArrayLike | None = None,
+    models: tuple[str, ...] | list[str] = DEFAULT_MODELS,
+    ka_max: float = 0.04,
+    npoints: int = 8,
+    *,
+    miller: str | ArrayLike | None = None,
 ) -> LongWavelength:
     """Compare the k -> 0 behaviour of the discrete model and continuum models.
 
@@ -234,7 +312,10 @@ def long_wavelength(
     ----------
     crystal : GranularCrystal
     direction : array-like (3,) or str
-        Cartesian propagation direction (any length > 0), e.g. ``(1, 1, 0)`` or ``"1,1,1"``.
+        Cartesian propagation direction (any length > 0) in the packing's own frame,
+        e.g. ``(1, 1, 0)`` or ``"1,1,1"``.  For the paper's FCC orientation ("layers",
+        x normal to the square layers) the Cartesian ``(1, 1, 1)`` is *not* the
+        crystal's [111]: use ``miller``.
     models : sequence of str
         Continuum model names (see :data:`granphon.continuum.MODELS`).
     ka_max : float
@@ -242,21 +323,34 @@ def long_wavelength(
         ``q a = ka_max * linspace(0.25, 1, npoints)``.
     npoints : int
         Number of samples (>= 4).
+    miller : str or 3 (or 4) ints, keyword only
+        Instead of ``direction``: the crystal direction ``[uvw]`` of the conventional
+        cell, e.g. ``"1,1,1"`` (:func:`granphon.spacegroup.miller_direction`).
 
     Returns
     -------
     LongWavelength
+        Its ``description`` says which direction was meant.
+
+    Warns
+    -----
+    LongWaveWarning
+        The lattice has more branches leaving ``omega = 0`` than the continuum models
+        (gear modes); they are listed in ``unmatched`` and noted under the table.
     """
-    n_hat = parse_direction(direction)
-    if not (np.isfinite(ka_max) and 0 < ka_max <= 0.5):
-        raise GranphonError(f"ka_max must be in (0, 0.5], got {ka_max!r}")
-    if int(npoints) < 4:
-        raise GranphonError(f"npoints must be at least 4 for the fits, got {npoints!r}")
+    if direction is None and miller is None:
+        direction = (1.0, 0.0, 0.0)
     if not hasattr(crystal, "contacts") or len(crystal.contacts) == 0:
         raise GranphonError(
             "the crystal has no contacts, so its continuum limit is undefined: build a "
             "GranularCrystal whose beads touch"
         )
+    direction, described = resolve_direction(crystal.atoms, direction, miller)
+    n_hat = parse_direction(direction)
+    if not (np.isfinite(ka_max) and 0 < ka_max <= 0.5):
+        raise GranphonError(f"ka_max must be in (0, 0.5], got {ka_max!r}")
+    if int(npoints) < 4:
+        raise GranphonError(f"npoints must be at least 4 for the fits, got {npoints!r}")
     from .models import Cosserat
 
     spin0 = Cosserat(crystal).omega(np.zeros(3), warn=False)[3:]
@@ -270,20 +364,10 @@ def long_wavelength(
     ka = ka_max * np.linspace(0.25, 1.0, int(npoints))
     q = ka / a
     k = q[:, None] * n_hat[None, :]
-    n = crystal.n_beads
-    # --- discrete: acoustic = 3 lowest, optical = 3 with largest in-phase rotation
-    dm = crystal.modes(k)
-    inphase = np.stack([_in_phase(dm.eigenvectors[i], n) for i in range(len(q))])
-    rotw = (np.abs(inphase[:, 3:]) ** 2).sum(axis=1)  # (nq, 6n)
-    rotw[:, :3] = -1.0
-    opt = np.sort(np.argsort(-rotw, axis=1)[:, :3], axis=1)
-    sel = np.concatenate([np.tile(np.arange(3), (len(q), 1)), opt], axis=1)
-    om_d = np.take_along_axis(dm.omega, sel, axis=1)
-    ref6 = inphase[0][:, sel[0]]
-    ref6 = ref6 / np.maximum(np.linalg.norm(ref6, axis=0, keepdims=True), 1e-300)
-    labels_d = dm.labels[0][sel[0]]
-    branches = {"discrete": _limits(q, om_d, ref6, labels_d, True, a)}
-    extra = {"discrete_in_phase_weight": np.linalg.norm(inphase[0][:, sel[0]], axis=0) ** 2}
+    om_d, inphase6, labels_d, flat, unmatched = _discrete(crystal, q, n_hat, a)
+    ref6 = inphase6 / np.maximum(np.linalg.norm(inphase6, axis=0, keepdims=True), 1e-300)
+    branches = {"discrete": _limits(q, om_d, labels_d, a, flat=flat)}
+    extra = {"discrete_in_phase_weight": np.linalg.norm(inphase6, axis=0) ** 2}
     for name in models:
         mod = model(name, crystal)
         with warnings.catch_warnings():
@@ -292,9 +376,19 @@ def long_wavelength(
         vec = sol.eigenvectors[0]
         if vec.shape[0] == 3:
             vec = np.concatenate([vec, np.zeros_like(vec)], axis=0)
-        perm = _pair(ref6, vec, [range(3), range(3, 6)])
+        perm = _pair(ref6[:, :6], vec, [range(3), range(3, 6)])
         om = sol.omega[:, perm]
-        branches[mod.name] = _limits(
-            q, om, vec[:, perm], sol.labels[0][perm], mod.micropolar, a, sol.unstable[:, perm]
-        )
-    return LongWavelength(n_hat, a, branches, ka, extra=extra)
+        branches[mod.name] = _limits(q, om, sol.labels[0][perm], a, sol.unstable[:, perm])
+    out = LongWavelength(
+        n_hat,
+        a,
+        branches,
+        ka,
+        extra=extra,
+        description=described,
+        n_long_wave=3 + len(unmatched),
+        unmatched=unmatched,
+    )
+    if unmatched and models:
+        warnings.warn(out.note(), LongWaveWarning, stacklevel=2)
+    return out
