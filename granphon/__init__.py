@@ -13,7 +13,7 @@ propagation in ordered granular materials"; its beads and crystal are
 from .build import bcc, fcc, hcp, lattice, make_packing, sc
 from .contacts import HertzMindlin, LinearContact
 from .crystal import GranularCrystal
-from .errors import GranphonError
+from .errors import GranphonError, GranphonWarning, MechanismWarning
 from .paper import paper_crystal, paper_glass
 from .spacegroup import symmetry
 
@@ -22,6 +22,8 @@ __version__ = "0.1.0"
 __all__ = [
     "GranularCrystal",
     "GranphonError",
+    "GranphonWarning",
+    "MechanismWarning",
     "HertzMindlin",
     "LinearContact",
     "bcc",

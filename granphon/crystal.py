@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike
 from .build import bead_inertia, bead_mass, length_scale, validate_packing
 from .contacts import ContactLaw, contact_blocks, cross_matrix
 from .errors import GranphonError, ReadOnlyError
+from .mechanisms import warn_mechanisms
 
 if TYPE_CHECKING:
     from phonopy import Phonopy
@@ -30,6 +31,7 @@ if TYPE_CHECKING:
     from .bands import BandStructure
     from .dos import DensityOfStates
     from .dynamics import DynamicalMatrix, Modes
+    from .mechanisms import ZeroModeReport
 
 __all__ = ["Contacts", "GranularCrystal", "cross_matrix", "contact_blocks", "find_contacts"]
 
@@ -200,6 +202,16 @@ class GranularCrystal:
     tolerance : float
         Relative tolerance of contact detection (default 1e-3).
 
+    Warns
+    -----
+    MechanismWarning
+        The packing has mechanisms: zero-frequency branches at k != 0 (frictionless
+        beads, beads held by too few contacts, parts that do not touch), with the
+        number of zero branches and the likely cause (:meth:`zero_mode_report`).
+        Checked for crystals of up to 200 beads
+        (:data:`granphon.mechanisms.CHECK_MAX_BEADS`); larger ones skip the check
+        (call :meth:`zero_mode_report` yourself).
+
     Attributes
     ----------
     contact : ContactLaw
@@ -217,7 +229,7 @@ class GranularCrystal:
         Force-constant block of each directed contact ``i -> j``, read-only.
     """
 
-    def __init__(self, atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3):
+    def __init__(self, atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) -> None:
         if not isinstance(contact, ContactLaw):
             raise GranphonError(
                 f"contact must be a granphon contact law (LinearContact or HertzMindlin), got "
@@ -239,6 +251,7 @@ class GranularCrystal:
         init(self, "onsite", _read_only(onsite))
         init(self, "offsite", _read_only(H_ij))
         init(self, "_dyn", None)
+        warn_mechanisms(self, stacklevel=3)
 
     def __setattr__(self, name: str, value) -> None:
         raise ReadOnlyError(
@@ -349,6 +362,13 @@ class GranularCrystal:
         from .dos import density_of_states
 
         return density_of_states(self, mesh, **kwargs)
+
+    def zero_mode_report(self) -> ZeroModeReport:
+        """Zero-frequency branches at generic k (mechanisms) and their likely causes;
+        see :func:`granphon.mechanisms.zero_mode_report`."""
+        from .mechanisms import zero_mode_report
+
+        return zero_mode_report(self)
 
     def group_velocity(self, k: ArrayLike, direction: ArrayLike | None = None) -> np.ndarray:
         """Group velocities (m/s) at ``k`` (..., 3) rad/m; see

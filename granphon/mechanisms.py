@@ -23,18 +23,31 @@ mechanisms that live on planes or lines of the Brillouin zone only.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .errors import GranphonError, MechanismWarning, check_int, check_positive
+
 if TYPE_CHECKING:
     from .crystal import GranularCrystal
 
-__all__ = ["ZeroModeReport", "zero_mode_report", "network_span", "MECHANISM_TOLERANCE"]
+__all__ = [
+    "ZeroModeReport",
+    "zero_mode_report",
+    "network_span",
+    "warn_mechanisms",
+    "MECHANISM_TOLERANCE",
+    "CHECK_MAX_BEADS",
+]
 
 #: A frequency below this fraction of the largest one at the same k counts as zero.
 MECHANISM_TOLERANCE = 1e-6
+
+#: Crystals of at most this many beads are checked for mechanisms when built.
+CHECK_MAX_BEADS = 200
 
 #: Degrees of freedom of a bead, in granphon's order.
 DOF_NAMES = ("u_x", "u_y", "u_z", "w_x", "w_y", "w_z")
@@ -124,7 +137,13 @@ def _generic_k(crystal: GranularCrystal, n_samples: int) -> np.ndarray:
     return frac @ crystal.reciprocal_cell
 
 
-def _causes(crystal: GranularCrystal, bead_weight, dof_weight, n_parts, span) -> tuple[str, ...]:
+def _causes(
+    crystal: GranularCrystal,
+    bead_weight: np.ndarray,
+    dof_weight: np.ndarray,
+    n_parts: int,
+    span: int,
+) -> tuple[str, ...]:
     c = crystal.contacts
     out = []
     if n_parts > 1 or span < 3:
@@ -166,21 +185,47 @@ def zero_mode_report(
     tolerance : float
         Relative frequency (against the largest at the same k) that counts as zero.
     """
+    n_samples = check_int("n_samples (generic wave vectors)", n_samples, 1)
+    tolerance = check_positive("tolerance (relative frequency that counts as zero)", tolerance)
+    if tolerance >= 1:
+        raise GranphonError(
+            f"tolerance is relative to the largest frequency at the same k and must be below "
+            f"1, got {tolerance!r}"
+        )
     n_parts, span = network_span(crystal)
     k = _generic_k(crystal, n_samples)
-    modes = crystal.modes(k)
-    omega = modes.omega
+    omega = crystal.omega(k)  # eigenvalues only; eigenvectors if there is a zero branch
     zero = omega <= tolerance * omega.max(axis=1, keepdims=True)
-    counts = zero.sum(axis=1)
-    n_zero = int(counts.min())
+    n_zero = int(zero.sum(axis=1).min())
     n = crystal.n_beads
     if n_zero == 0:
         return ZeroModeReport(0, k, np.zeros(n), np.zeros(6), (), n_parts, span)
+    modes = crystal.modes(k)
+    zero = modes.omega <= tolerance * modes.omega.max(axis=1, keepdims=True)
     p = np.einsum("sdm,sm->d", np.abs(modes.eigenvectors) ** 2, zero).reshape(n, 6)
     p = p / p.sum()
     bead_weight, dof_weight = p.sum(axis=1), p.sum(axis=0)
     causes = _causes(crystal, bead_weight, dof_weight, n_parts, span)
     return ZeroModeReport(n_zero, k, bead_weight, dof_weight, causes, n_parts, span)
+
+
+def warn_mechanisms(crystal: GranularCrystal, stacklevel: int = 3) -> ZeroModeReport | None:
+    """Emit one :class:`~granphon.errors.MechanismWarning` if the crystal has mechanisms
+    (:func:`zero_mode_report`); the check of :class:`GranularCrystal` at construction.
+
+    Skipped (returns None) above :data:`CHECK_MAX_BEADS` beads (it costs a few
+    eigensolves), and for a packing whose dynamical matrix is not positive (its
+    frequencies raise their own error when asked for).
+    """
+    if crystal.n_beads > CHECK_MAX_BEADS:
+        return None
+    try:
+        report = zero_mode_report(crystal)
+    except GranphonError:
+        return None
+    if not report.ok:
+        warnings.warn(report.message(), MechanismWarning, stacklevel=stacklevel)
+    return report
 
 
 def network_span(crystal: GranularCrystal) -> tuple[int, int]:

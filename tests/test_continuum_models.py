@@ -238,7 +238,8 @@ def test_model_of_a_non_crystal_raises():
 
 
 def test_long_wavelength_needs_optical_rotations():
-    frictionless = gp.GranularCrystal(gp.fcc(A, RHO_B), gp.LinearContact(KN, 0.0))
+    with pytest.warns(gp.MechanismWarning, match="k_s = 0"):
+        frictionless = gp.GranularCrystal(gp.fcc(A, RHO_B), gp.LinearContact(KN, 0.0))
     with pytest.raises(gp.GranphonError, match="k_s > 0"):
         long_wavelength(frictionless, (1, 0, 0))
 
