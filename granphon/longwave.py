@@ -117,9 +117,22 @@ def zero_modes(crystal: GranularCrystal, tolerance: float = ZERO_TOLERANCE) -> n
     mechanisms add columns.  Zero means below ``tolerance`` times the largest
     eigenvalue.
     """
+    require_crystal(crystal, "zero_modes")
     tolerance = _tolerance(tolerance)
     lam, vec = np.linalg.eigh(long_wave_expansion(crystal).d0)
     return vec[:, _is_zero(lam, tolerance)]
+
+
+def require_crystal(crystal: object, what: str) -> None:
+    """A :class:`GranularCrystal` or a :class:`GranphonError` saying how to build one
+    (``what`` names the function, e.g. ``"sound_speeds"``)."""
+    from .crystal import GranularCrystal
+
+    if not isinstance(crystal, GranularCrystal):
+        raise GranphonError(
+            f"{what} needs a granphon.GranularCrystal, got {type(crystal).__name__}: build "
+            "one from the packing and a contact law, e.g. GranularCrystal(atoms, law)"
+        )
 
 
 def _tolerance(tolerance: float) -> float:
@@ -171,6 +184,7 @@ def long_wave_tensor(
     GranphonError
         The zero modes couple at first order in ``k`` (an unstable packing).
     """
+    require_crystal(crystal, "long_wave_tensor")
     tolerance = _tolerance(tolerance)
     exp = long_wave_expansion(crystal)
     lam0, vec0 = np.linalg.eigh(exp.d0)
@@ -300,6 +314,7 @@ def long_wave_branches(
     """
     from .spacegroup import resolve_direction
 
+    require_crystal(crystal, "long_wave_branches")
     direction, described = resolve_direction(crystal.atoms, direction, miller)
     n = _unit(direction)
     tensor = long_wave_tensor(crystal, tolerance)

@@ -60,7 +60,7 @@ from numpy.typing import ArrayLike
 from .character import mode_character
 from .dynamics import DynamicalMatrix, as_kpoints
 from .errors import GranphonError, check_int
-from .longwave import eig_long_wave, long_wave_tensor
+from .longwave import eig_long_wave, long_wave_tensor, require_crystal
 
 if TYPE_CHECKING:
     from .crystal import GranularCrystal
@@ -85,6 +85,17 @@ def _direction(direction, shape, name="direction") -> np.ndarray:
     if np.any(norm == 0):
         raise GranphonError(f"{name} must be non-zero vectors (any length)")
     return d / norm[:, None]
+
+
+def _broadcast(shape: tuple, other: tuple, name: str) -> tuple:
+    """``np.broadcast_shapes(shape, other)`` or a GranphonError naming ``name``."""
+    try:
+        return np.broadcast_shapes(shape, other)
+    except ValueError:
+        raise GranphonError(
+            f"{name} has shape {other}, which does not match the points' shape {shape}: give "
+            "one value for all, or one per point"
+        ) from None
 
 
 def _resolve_degenerate(
@@ -210,6 +221,7 @@ def sound_speeds(
     """
     from .spacegroup import resolve_direction
 
+    require_crystal(crystal, "sound_speeds")
     direction, _ = resolve_direction(crystal.atoms, direction, miller)
     d = as_kpoints(direction, "direction")
     dirs = _direction(d, d.shape)
@@ -240,10 +252,13 @@ def phase_velocity(
     if wavenumber is None:
         return sound_speeds(crystal, direction)
     d = as_kpoints(direction, "direction")
-    q = np.asarray(wavenumber, float)
+    try:
+        q = np.asarray(wavenumber, float)
+    except (TypeError, ValueError):
+        q = np.array(np.nan)
     if not np.all(np.isfinite(q)) or np.any(q <= 0):
         raise GranphonError(f"wavenumber must be positive and finite (rad/m), got {wavenumber!r}")
-    shape = np.broadcast_shapes(d.shape[:-1], q.shape)
+    shape = _broadcast(d.shape[:-1], q.shape, "wavenumber")
     dirs = _direction(np.broadcast_to(d, shape + (3,)), shape + (3,))
     qq = np.broadcast_to(q, shape).reshape(-1)
     omega = crystal.omega(dirs * qq[:, None])
@@ -290,7 +305,9 @@ def group_velocity(
             )
         dirs = flat / knorm[:, None]
     else:
-        dirs = _direction(direction, k.shape)
+        d = as_kpoints(direction, "direction")
+        _broadcast(k.shape[:-1], d.shape[:-1], "direction")
+        dirs = _direction(d, k.shape)
     out = np.empty((N, nb, 3))
     step = max(1, 2**24 // (16 * 4 * nb * nb))
     for s in range(0, N, step):

@@ -38,15 +38,19 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..dynamics import as_kpoints
-from ..errors import GranphonError, LongWaveWarning
+from ..errors import GranphonError, LongWaveWarning, check_positive
 from ..longwave import long_wave_branches
 from ..spacegroup import resolve_direction, split_components
 from .models import ContinuumInstabilityWarning, model
+
+if TYPE_CHECKING:
+    from ..crystal import GranularCrystal
 
 __all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction", "DEFAULT_MODELS"]
 
@@ -254,7 +258,7 @@ def _limits(
     return out
 
 
-def _discrete(crystal, q: np.ndarray, n_hat: np.ndarray, a: float):
+def _discrete(crystal: GranularCrystal, q: np.ndarray, n_hat: np.ndarray, a: float):
     """Discrete branches in the order of the module docstring: (omega (nq, nb),
     in-phase polarisations at the smallest k (6, nb), labels, flat mask, unmatched)."""
     lwb = long_wave_branches(crystal, n_hat)
@@ -298,7 +302,7 @@ def _pair(ref6: np.ndarray, vec6: np.ndarray, groups) -> np.ndarray:
 
 
 def long_wavelength(
-    crystal,
+    crystal: GranularCrystal,
     direction: str | ArrayLike | None = None,
     models: tuple[str, ...] | list[str] = DEFAULT_MODELS,
     ka_max: float = 0.04,
@@ -347,8 +351,11 @@ def long_wavelength(
         )
     direction, described = resolve_direction(crystal.atoms, direction, miller)
     n_hat = parse_direction(direction)
-    if not (np.isfinite(ka_max) and 0 < ka_max <= 0.5):
-        raise GranphonError(f"ka_max must be in (0, 0.5], got {ka_max!r}")
+    ka_max = check_positive("ka_max (largest sampled k a, dimensionless)", ka_max)
+    if ka_max > 0.5:
+        raise GranphonError(
+            f"ka_max must be in (0, 0.5] (a long-wavelength fit; default 0.04), got {ka_max!r}"
+        )
     if int(npoints) < 4:
         raise GranphonError(f"npoints must be at least 4 for the fits, got {npoints!r}")
     from .models import Cosserat
