@@ -4,7 +4,9 @@
     python docs/scripts/long_wavelength_table.py --print    # print the tables only
 
 Every number comes from granphon.continuum.long_wavelength (fits over k a in
-[0.01, 0.04]); the paper's glass beads (a = 2 mm, rho_b = 2000 kg/m^3, linearised
+[0.01, 0.04]); directions are Cartesian in each crystal's own frame (FCC: the paper's
+"layers" orientation, x normal to the square layers) unless marked "m:", which gives
+crystal indices [uvw] of the conventional cell (``miller=``); the paper's glass beads (a = 2 mm, rho_b = 2000 kg/m^3, linearised
 Hertz-Mindlin k_n = 2.051e5 N/m, k_s = 1.689e5 N/m).
 """
 
@@ -21,7 +23,7 @@ from granphon.continuum import long_wavelength
 
 CASES = {"frictional": 0.0, "G = K a^2/10": 0.1}
 DIRECTIONS = {
-    "fcc": ["1,0,0", "0,1,0", "1,1,0", "0,1,1", "1,1,1", "0.3,0.5,0.8"],
+    "fcc": ["1,0,0", "0,1,0", "1,1,0", "0,1,1", "1,1,1", "m:1,1,1", "m:1,1,0", "0.3,0.5,0.8"],
     "bcc": ["1,0,0", "1,1,0", "1,1,1", "0.3,0.5,0.8"],
     "sc": ["1,0,0", "1,1,0", "1,1,1", "0.3,0.5,0.8"],
     "hcp": ["1,0,0", "0,1,0", "0,0,1", "1,0,1", "0.3,0.5,0.8"],
@@ -32,6 +34,18 @@ MODELS = ("classical", "cosserat", "enhanced", "second-gradient")
 def crystal(lattice, rel):
     """The paper's beads in ``lattice``, G_B = rel K_N a^2, G_T = rel K_S a^2."""
     return gp.paper_crystal(rel=rel, lattice=lattice)
+
+
+def compare(cr, d):
+    """long_wavelength along ``d``: Cartesian components, or "m:u,v,w" (Miller)."""
+    if d.startswith("m:"):
+        return long_wavelength(cr, miller=d[2:], models=MODELS)
+    return long_wavelength(cr, d, models=MODELS)
+
+
+def label(lw):
+    """Short direction label: Cartesian (x, y, z) or [uvw] (conventional cell)."""
+    return lw.description.split(" = ")[0]
 
 
 def fmt(values, digits=4):
@@ -49,7 +63,7 @@ def summary_table():
         for case, rel in CASES.items():
             cr = crystal(lattice, rel)
             for d in dirs:
-                lw = long_wavelength(cr, d, models=MODELS)
+                lw = compare(cr, d)
                 disc = lw.branches["discrete"]
                 c_ref = np.array([b.speed for b in disc[:3]])
                 dev_c = max(
@@ -63,7 +77,7 @@ def summary_table():
                 dev_e = np.max(np.abs(beta["enhanced"] - beta["discrete"]))
                 dev_s = np.max(np.abs(beta["second-gradient"] - beta["discrete"]))
                 lines.append(
-                    f"| {lattice} | [{d}] | {case} | {dev_c:.1e} | {fmt(beta['discrete'])} "
+                    f"| {lattice} | {label(lw)} | {case} | {dev_c:.1e} | {fmt(beta['discrete'])} "
                     f"| {fmt(beta['enhanced'])} | {fmt(beta['cosserat'])} "
                     f"| {dev_e:.1e}; {dev_s:.1e} |"
                 )
@@ -75,13 +89,15 @@ def full_tables():
     for lattice, d, case in (
         ("fcc", "1,0,0", "frictional"),
         ("fcc", "1,0,0", "G = K a^2/10"),
+        ("fcc", "m:1,1,1", "frictional"),
         ("fcc", "1,1,1", "frictional"),
         ("hcp", "1,0,0", "frictional"),
     ):
-        lw = long_wavelength(crystal(lattice, CASES[case]), d, models=MODELS)
+        lw = compare(crystal(lattice, CASES[case]), d)
+        option = f"--miller {d[2:]}" if d.startswith("m:") else f"--direction {d}"
         out.append(
-            f"**{lattice.upper()} along [{d}], {case}** "
-            f"(`granphon long-wavelength {lattice} --direction {d}"
+            f"**{lattice.upper()} along {lw.description}, {case}** "
+            f"(`granphon long-wavelength {lattice} {option}"
             + (" --g-b-rel 0.1 --g-t-rel 0.1" if CASES[case] else "")
             + " --markdown`)\n"
         )
