@@ -6,8 +6,9 @@
 Every number comes from granphon.continuum.long_wavelength (fits over k a in
 [0.01, 0.04]); directions are Cartesian in each crystal's own frame (FCC: the paper's
 "layers" orientation, x normal to the square layers) unless marked "m:", which gives
-crystal indices [uvw] of the conventional cell (``miller=``); the paper's glass beads (a = 2 mm, rho_b = 2000 kg/m^3, linearised
-Hertz-Mindlin k_n = 2.051e5 N/m, k_s = 1.689e5 N/m).
+crystal indices [uvw] of the conventional cell (``miller=``); the paper's glass beads
+(a = 2 mm, rho_b = 2000 kg/m^3, linearised Hertz-Mindlin k_n = 2.051e5 N/m,
+k_s = 1.689e5 N/m).
 """
 
 from __future__ import annotations
