@@ -121,6 +121,15 @@ def _tolerance(name: str, value: float) -> float:
     return check_positive(f"{name} (relative to the bead diameter)", value)
 
 
+def _dataset(atoms: Atoms, symprec: float, what: str, fix: str) -> Any:
+    """spglib's symmetry dataset of a packing (``symprec`` relative to the diameter)."""
+    import spglib
+
+    return _call_spglib(
+        spglib.get_symmetry_dataset, spglib_cell(atoms), symprec=symprec, what=what, fix=fix
+    )
+
+
 @dataclass(frozen=True)
 class SymmetryReport:
     """Space group of a packing (spglib), with beads of different size or density
@@ -157,17 +166,8 @@ def symmetry(atoms: Atoms, tolerance: float = 1e-4) -> SymmetryReport:
     GranphonError
         Not a packing, tolerance not finite and positive, or spglib fails.
     """
-    import spglib
-
-    cell = spglib_cell(atoms)
     tolerance = _tolerance("tolerance", tolerance)
-    ds = _call_spglib(
-        spglib.get_symmetry_dataset,
-        cell,
-        symprec=tolerance,
-        what="find the symmetry",
-        fix="try a larger tolerance",
-    )
+    ds = _dataset(atoms, tolerance, "find the symmetry", "try a larger tolerance")
     return SymmetryReport(
         international=ds.international,
         number=int(ds.number),
@@ -305,16 +305,11 @@ def inversion_permutation(atoms: Atoms) -> np.ndarray | None:
 
 
 def _conventional(atoms: Atoms, tolerance: float) -> tuple[np.ndarray, int]:
-    import spglib
-
-    cell = spglib_cell(atoms)
-    tolerance = _tolerance("tolerance", tolerance)
-    ds = _call_spglib(
-        spglib.get_symmetry_dataset,
-        cell,
-        symprec=tolerance,
-        what="find the conventional cell",
-        fix="give the direction as a Cartesian vector (direction=) instead",
+    ds = _dataset(
+        atoms,
+        _tolerance("tolerance", tolerance),
+        "find the conventional cell",
+        "give the direction as a Cartesian vector (direction=) instead",
     )
     conv = np.linalg.inv(ds.transformation_matrix).T @ np.asarray(atoms.cell, float)
     return conv, int(ds.number)
@@ -339,6 +334,20 @@ def split_components(text: str) -> list[str]:
     if len(parts) == 1 and parts[0].isdigit() and len(parts[0]) in (3, 4):
         parts = list(parts[0])
     return parts
+
+
+def read_components(direction: str | ArrayLike) -> ArrayLike:
+    """A direction given as text (``"1,1,1"``, ``"110"``, ``"0.3 0.5 0.8"``) as a list of
+    floats; anything else unchanged."""
+    if not isinstance(direction, str):
+        return direction
+    try:
+        return [float(p) for p in split_components(direction)]
+    except ValueError:
+        raise GranphonError(
+            f"cannot read direction {direction!r}: give three Cartesian components, "
+            "e.g. '1,0,0' or '1,1,1'"
+        ) from None
 
 
 def parse_miller(uvw: str | ArrayLike) -> np.ndarray:
@@ -423,15 +432,7 @@ def resolve_direction(
             unit,
             f"{miller_label(parse_miller(miller))} (conventional cell) = Cartesian ({cart})",
         )
-    if isinstance(direction, str):
-        try:
-            direction = [float(p) for p in split_components(direction)]
-        except ValueError:
-            raise GranphonError(
-                f"cannot read direction {direction!r}: give three Cartesian components, "
-                "e.g. '1,0,0' or '1,1,1'"
-            ) from None
-    d = np.asarray(direction)
+    d = np.asarray(read_components(direction))
     try:
         text = ", ".join(f"{float(x):.4g}" for x in np.ravel(d))
     except (TypeError, ValueError):

@@ -46,7 +46,7 @@ from numpy.typing import ArrayLike
 from ..dynamics import as_kpoints
 from ..errors import GranphonError, LongWaveWarning, check_positive
 from ..longwave import long_wave_branches
-from ..spacegroup import resolve_direction, split_components
+from ..spacegroup import read_components, resolve_direction
 from .models import ContinuumInstabilityWarning, model
 
 if TYPE_CHECKING:
@@ -60,15 +60,7 @@ DEFAULT_MODELS = ("classical", "cosserat", "enhanced", "second-gradient")
 def parse_direction(direction: str | ArrayLike) -> np.ndarray:
     """A propagation direction: array-like (3,) or a string ``"1,0,0"`` / ``"110"``
     (Cartesian components) -> unit vector (3,).  Zero length raises GranphonError."""
-    if isinstance(direction, str):
-        try:
-            direction = [float(p) for p in split_components(direction)]
-        except ValueError:
-            raise GranphonError(
-                f"cannot read direction {direction!r}: give three Cartesian components, "
-                "e.g. '1,0,0' or '1,1,1'"
-            ) from None
-    d = as_kpoints(direction, "direction")
+    d = as_kpoints(read_components(direction), "direction")
     if d.shape != (3,):
         raise GranphonError(f"direction must be one vector of 3 components, got shape {d.shape}")
     norm = float(np.linalg.norm(d))
