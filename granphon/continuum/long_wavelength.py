@@ -11,47 +11,56 @@ small ``k = q n`` (``q a`` up to ``ka_max``) and fitted by polynomials in ``q^2`
   ``eqLWenhRT``, ``eqLWenhR``: FCC along x has ``beta_RT = -11/320``,
   ``beta_R = -10/320``).
 
-Branches are followed by sorting within the acoustic and the optical groups (no
-crossings at these small ``k``) and each continuum branch is paired with a discrete one
-by the overlap of their mass-weighted polarisations ``(sqrt(rho) U, sqrt(J) W)`` at the
-smallest ``k`` (for a cell of several beads, the discrete polarisation is projected on
-the in-phase motion of the beads; its optical branches are the three with the largest
-in-phase rotation).
+The discrete branches that leave ``omega = 0`` are those of the null-space analysis
+:func:`granphon.longwave.long_wave_branches`: the three translations and, in a
+frictional packing whose contacts join two sublattices (diamond, rock salt of two
+sizes), three gear modes (touching beads counter-rotate).  The continuum models know
+three acoustic branches only, so the discrete branches are ordered
+
+* 0-2: the three long-wave branches with the largest in-phase translation (the
+  counterparts of the continuum's acoustic branches), by ascending speed;
+* 3-5: among the other (optical) branches, the three with the largest in-phase
+  rotation (the counterparts of the micropolar spin branches);
+* 6 onwards: further long-wave branches (gear modes), which no continuum model has:
+  they are listed in :attr:`LongWavelength.unmatched`, noted under the table, and a
+  :class:`granphon.errors.LongWaveWarning` says so.
+
+Branches are followed by sorting within each group (no crossings at these small
+``k``) and each continuum branch is paired with a discrete one by the overlap of
+their mass-weighted polarisations ``(sqrt(rho) U, sqrt(J) W)`` at the smallest ``k``
+(for a cell of several beads, the discrete polarisation is projected on the in-phase
+motion of the beads).  A discrete long-wave branch of zero initial slope (it starts
+quadratically, as some gear branches do along symmetry axes) has ``speed = 0`` exactly
+and ``beta = nan``.
 """
 
 from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..errors import GranphonError, check_int, check_positive
+from ..errors import GranphonError, LongWaveWarning, check_int, check_positive
+from ..longwave import long_wave_branches
+from ..spacegroup import read_components, resolve_direction
 from .models import ContinuumInstabilityWarning, model
+
+if TYPE_CHECKING:
+    from ..crystal import GranularCrystal
 
 __all__ = ["BranchLimit", "LongWavelength", "long_wavelength", "parse_direction", "DEFAULT_MODELS"]
 
 DEFAULT_MODELS = ("classical", "cosserat", "enhanced", "second-gradient")
 
 
-def parse_direction(direction: Any) -> np.ndarray:
+def parse_direction(direction: str | ArrayLike) -> np.ndarray:
     """A propagation direction: array-like (3,) or a string ``"1,0,0"`` / ``"110"``
     (Cartesian components) -> unit vector (3,).  Zero length raises GranphonError."""
-    if isinstance(direction, str):
-        text = direction.strip().strip("[]()")
-        parts = text.replace(",", " ").split()
-        if len(parts) == 1 and len(parts[0]) == 3 and parts[0].isdigit():
-            parts = list(parts[0])
-        try:
-            direction = [float(p) for p in parts]
-        except ValueError:
-            raise GranphonError(
-                f"cannot read direction {direction!r}: give three Cartesian components, "
-                "e.g. '1,0,0' or '1,1,1'"
-            ) from None
     try:
-        d = np.asarray(direction, dtype=float)
+        d = np.asarray(read_components(direction), dtype=float)
     except (TypeError, ValueError):
         d = np.empty(0)
     if d.shape != (3,) or not np.all(np.isfinite(d)):
@@ -111,11 +120,22 @@ class LongWavelength:
     diameter : float
         Bead diameter ``a`` (m) used to normalise ``beta``.
     branches : dict
-        ``{"discrete": [BranchLimit x 6], model_name: [BranchLimit x 6 or 3], ...}``;
-        entry ``b`` of every model is paired with discrete branch ``b`` (acoustic
-        0-2 by ascending speed, optical 3-5 by ascending discrete ``omega``).
+        ``{"discrete": [BranchLimit x (3 + n_long_wave)], model_name: [BranchLimit x 6
+        or 3], ...}``; entry ``b`` of every model is paired with discrete branch ``b``
+        (acoustic 0-2 by ascending speed, optical 3-5 by ascending discrete ``omega``);
+        discrete entries 6 onwards are long-wave branches without a continuum
+        counterpart (gear modes; module docstring).
     ka : ndarray
         The sampled ``q a`` values.
+    description : str
+        Which direction is meant: ``"Cartesian (...)"`` or ``"[uvw] (conventional
+        cell) = Cartesian (...)"``.
+    n_long_wave : int
+        Number of discrete branches leaving ``omega = 0`` (3, or 6 with gear modes);
+        the continuum models have 3.
+    unmatched : tuple of int
+        Indices in ``branches["discrete"]`` of the long-wave branches that no
+        continuum model has (empty for an ordinary crystal).
     """
 
     direction: np.ndarray
@@ -124,6 +144,21 @@ class LongWavelength:
     ka: np.ndarray
     lattice: str = ""
     extra: dict = field(default_factory=dict)
+    description: str = ""
+    n_long_wave: int = 3
+    unmatched: tuple[int, ...] = ()
+
+    def note(self) -> str:
+        """One sentence on discrete long-wave branches without continuum counterpart
+        (empty when there are none)."""
+        if not self.unmatched:
+            return ""
+        idx = ", ".join(str(b) for b in self.unmatched)
+        return (
+            f"note: {self.n_long_wave} lattice branches leave omega = 0 but the continuum "
+            f"models have 3 acoustic branches: discrete branch(es) {idx} (gear modes, touching "
+            "beads counter-rotating) have no continuum counterpart"
+        )
 
     @property
     def models(self) -> list[str]:
@@ -153,22 +188,23 @@ class LongWavelength:
                     v = 0.0
                 return f"{v:.6g}{flag}"
 
-            tag = f"{b} {d.label}"
+            tag = f"{b} {d.label}" + (" (gear)" if b in self.unmatched else "")
             if d.kind == "acoustic":
                 rows.append([tag, "c (m/s)"] + [cell(n, "speed") for n in names])
                 rows.append([tag, "gamma"] + [cell(n, "beta") for n in names])
             else:
                 rows.append([tag, "omega0 (rad/s)"] + [cell(n, "omega0") for n in names])
                 rows.append([tag, "320 beta"] + [cell(n, "beta", 320.0) for n in names])
+        note = [self.note()] if self.unmatched else []
         if fmt == "markdown":
             lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
             lines += ["| " + " | ".join(r) + " |" for r in rows]
-            return "\n".join(lines)
+            return "\n".join(lines + ["", *note] if note else lines)
         widths = [max(len(str(x)) for x in col) for col in zip(head, *rows, strict=True)]
         line = "  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True))
         out = [line, "-" * len(line)]
         out += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
-        return "\n".join(out)
+        return "\n".join(out + note)
 
 
 def _fit(q, y, deg=2):
@@ -184,24 +220,29 @@ def _in_phase(vec: np.ndarray, n: int) -> np.ndarray:
     return vec.reshape(n, 6, -1).sum(axis=0) / np.sqrt(n)
 
 
-def _limits(q, omega, vec6, labels, rotational: bool, a: float, unstable=None):
-    """BranchLimit list for sampled omega (nq, nb) with groups acoustic 0-2, optical 3-."""
+def _limits(
+    q: np.ndarray,
+    omega: np.ndarray,
+    labels: np.ndarray,
+    a: float,
+    unstable: np.ndarray | None = None,
+    n_acoustic: int = 3,
+    flat: np.ndarray | None = None,
+) -> list[BranchLimit]:
+    """BranchLimit list for sampled omega (nq, nb): the first ``n_acoustic`` columns and
+    those from 6 on leave omega = 0 (acoustic), the others are optical; ``flat`` marks
+    branches of exactly zero initial slope."""
     out = []
     nb = omega.shape[1]
     for b in range(nb):
         bad = bool(unstable[:, b].any()) if unstable is not None else False
-        if b < 3:
+        if b < n_acoustic or b >= 6:
             c, c2 = _fit(q, omega[:, b] / q)
+            gamma = c2 / (c * a * a) if c != 0 else float("nan")
+            if flat is not None and flat[b]:
+                c, gamma = 0.0, float("nan")
             out.append(
-                BranchLimit(
-                    "acoustic",
-                    str(labels[b]),
-                    float(c),
-                    0.0,
-                    float(c2),
-                    float(c2 / (c * a * a)) if c != 0 else float("nan"),
-                    bad,
-                )
+                BranchLimit("acoustic", str(labels[b]), float(c), 0.0, float(c2), gamma, bad)
             )
         else:
             w0, w2 = _fit(q, omega[:, b])
@@ -212,6 +253,32 @@ def _limits(q, omega, vec6, labels, rotational: bool, a: float, unstable=None):
                 )
             )
     return out
+
+
+def _discrete(crystal: GranularCrystal, q: np.ndarray, n_hat: np.ndarray, a: float):
+    """Discrete branches in the order of the module docstring: (omega (nq, nb),
+    in-phase polarisations at the smallest k (6, nb), labels, flat mask, unmatched)."""
+    lwb = long_wave_branches(crystal, n_hat)
+    n0 = lwb.n_zero
+    dm = crystal.modes(q[:, None] * n_hat[None, :])
+    n = crystal.n_beads
+    inphase = np.stack([_in_phase(dm.eigenvectors[i], n) for i in range(len(q))])
+    weight = np.abs(inphase[0]) ** 2  # (6, 6n)
+    # long-wave branches = the n0 lowest (they start at 0); acoustic = the 3 most translational
+    acoustic = np.sort(np.argsort(-weight[:3, :n0].sum(axis=0))[:3])
+    extra = np.setdiff1d(np.arange(n0), acoustic)
+    rotw = (np.abs(inphase[:, 3:]) ** 2).sum(axis=1)  # (nq, 6n)
+    rotw[:, :n0] = -1.0
+    opt = np.sort(np.argsort(-rotw, axis=1)[:, :3], axis=1)
+    nq = len(q)
+    sel = np.concatenate([np.tile(acoustic, (nq, 1)), opt, np.tile(extra, (nq, 1))], axis=1)
+    omega = np.take_along_axis(dm.omega, sel, axis=1)
+    speed = np.concatenate([lwb.speed[acoustic], np.zeros(3), lwb.speed[extra]])
+    top = max(float(lwb.speed.max()), 1e-300)
+    flat = (speed <= 1e-6 * top) & ~np.isin(np.arange(len(speed)), [3, 4, 5])
+    ref6 = inphase[0][:, sel[0]]
+    unmatched = tuple(range(6, 6 + len(extra)))
+    return omega, ref6, dm.labels[0][sel[0]], flat, unmatched
 
 
 def _pair(ref6: np.ndarray, vec6: np.ndarray, groups) -> np.ndarray:
@@ -244,51 +311,28 @@ def _model_names(models: Any) -> list[str]:
         ) from None
 
 
-def long_wavelength(
-    crystal: Any,
-    direction: Any,
-    models: Any = DEFAULT_MODELS,
-    ka_max: float = 0.04,
-    npoints: int = 8,
-) -> LongWavelength:
-    """Compare the k -> 0 behaviour of the discrete model and continuum models.
-
-    Parameters
-    ----------
-    crystal : GranularCrystal
-    direction : array-like (3,) or str
-        Cartesian propagation direction (any length > 0), e.g. ``(1, 1, 0)`` or ``"1,1,1"``.
-    models : str or sequence of str
-        Continuum model names (see :data:`granphon.continuum.MODELS`): a sequence, one
-        name (``"enhanced"``) or a comma-separated string (``"cosserat,enhanced"``).
-    ka_max : float
-        Largest sampled ``q a`` (dimensionless); the samples are
-        ``q a = ka_max * linspace(0.25, 1, npoints)``.
-    npoints : int
-        Number of samples (>= 4).
-
-    Returns
-    -------
-    LongWavelength
-    """
+def _check_arguments(crystal, direction, models, ka_max, npoints, miller):
+    """Validated ``(n_hat, description, ka_max, npoints, models)`` of :func:`long_wavelength`."""
     if not hasattr(crystal, "contacts"):
         raise GranphonError(
             f"long_wavelength needs a GranularCrystal, got {type(crystal).__name__}: build one "
             "with granphon.GranularCrystal(atoms, contact)"
         )
-    n_hat = parse_direction(direction)
-    ka_max = check_positive("ka_max (largest q a, dimensionless)", ka_max)
-    if ka_max > 0.5:
-        raise GranphonError(
-            f"ka_max (largest q a, dimensionless) must be at most 0.5 for a long-wavelength "
-            f"fit, got {ka_max!r}: use e.g. ka_max=0.04"
-        )
+    if direction is None and miller is None:
+        direction = (1.0, 0.0, 0.0)
     npoints = check_int("npoints (number of q samples for the fits)", npoints, 4)
     models = _model_names(models)
     if len(crystal.contacts) == 0:
         raise GranphonError(
             "the crystal has no contacts, so its continuum limit is undefined: build a "
             "GranularCrystal whose beads touch"
+        )
+    direction, described = resolve_direction(crystal.atoms, direction, miller)
+    n_hat = parse_direction(direction)
+    ka_max = check_positive("ka_max (largest sampled k a, dimensionless)", ka_max)
+    if ka_max > 0.5:
+        raise GranphonError(
+            f"ka_max must be in (0, 0.5] (a long-wavelength fit; default 0.04), got {ka_max!r}"
         )
     from .models import Cosserat
 
@@ -299,24 +343,62 @@ def long_wavelength(
             f"{np.min(spin0):.3g} rad/s): free rotations need a sliding stiffness k_s > 0 "
             "for a long-wavelength comparison of optical branches"
         )
+    return n_hat, described, ka_max, npoints, models
+
+
+def long_wavelength(
+    crystal: GranularCrystal,
+    direction: str | ArrayLike | None = None,
+    models: str | tuple[str, ...] | list[str] = DEFAULT_MODELS,
+    ka_max: float = 0.04,
+    npoints: int = 8,
+    *,
+    miller: str | ArrayLike | None = None,
+) -> LongWavelength:
+    """Compare the k -> 0 behaviour of the discrete model and continuum models.
+
+    Parameters
+    ----------
+    crystal : GranularCrystal
+    direction : array-like (3,) or str
+        Cartesian propagation direction (any length > 0) in the packing's own frame,
+        e.g. ``(1, 1, 0)`` or ``"1,1,1"``.  For the paper's FCC orientation ("layers",
+        x normal to the square layers) the Cartesian ``(1, 1, 1)`` is *not* the
+        crystal's [111]: use ``miller``.
+    models : str or sequence of str
+        Continuum model names (see :data:`granphon.continuum.MODELS`): a sequence, one
+        name (``"enhanced"``) or a comma-separated string (``"cosserat,enhanced"``).
+    ka_max : float
+        Largest sampled ``q a`` (dimensionless); the samples are
+        ``q a = ka_max * linspace(0.25, 1, npoints)``.
+    npoints : int
+        Number of samples (>= 4).
+    miller : str or 3 (or 4) ints, keyword only
+        Instead of ``direction``: the crystal direction ``[uvw]`` of the conventional
+        cell, e.g. ``"1,1,1"`` (:func:`granphon.spacegroup.miller_direction`).
+
+    Returns
+    -------
+    LongWavelength
+        Its ``description`` says which direction was meant.
+
+    Warns
+    -----
+    LongWaveWarning
+        The lattice has more branches leaving ``omega = 0`` than the continuum models
+        (gear modes); they are listed in ``unmatched`` and noted under the table.
+    """
+    n_hat, described, ka_max, npoints, models = _check_arguments(
+        crystal, direction, models, ka_max, npoints, miller
+    )
     a = float(np.mean(crystal.diameter))
     ka = ka_max * np.linspace(0.25, 1.0, npoints)
     q = ka / a
     k = q[:, None] * n_hat[None, :]
-    n = crystal.n_beads
-    # --- discrete: acoustic = 3 lowest, optical = 3 with largest in-phase rotation
-    dm = crystal.modes(k)
-    inphase = np.stack([_in_phase(dm.eigenvectors[i], n) for i in range(len(q))])
-    rotw = (np.abs(inphase[:, 3:]) ** 2).sum(axis=1)  # (nq, 6n)
-    rotw[:, :3] = -1.0
-    opt = np.sort(np.argsort(-rotw, axis=1)[:, :3], axis=1)
-    sel = np.concatenate([np.tile(np.arange(3), (len(q), 1)), opt], axis=1)
-    om_d = np.take_along_axis(dm.omega, sel, axis=1)
-    ref6 = inphase[0][:, sel[0]]
-    ref6 = ref6 / np.maximum(np.linalg.norm(ref6, axis=0, keepdims=True), 1e-300)
-    labels_d = dm.labels[0][sel[0]]
-    branches = {"discrete": _limits(q, om_d, ref6, labels_d, True, a)}
-    extra = {"discrete_in_phase_weight": np.linalg.norm(inphase[0][:, sel[0]], axis=0) ** 2}
+    om_d, inphase6, labels_d, flat, unmatched = _discrete(crystal, q, n_hat, a)
+    ref6 = inphase6 / np.maximum(np.linalg.norm(inphase6, axis=0, keepdims=True), 1e-300)
+    branches = {"discrete": _limits(q, om_d, labels_d, a, flat=flat)}
+    extra = {"discrete_in_phase_weight": np.linalg.norm(inphase6, axis=0) ** 2}
     for name in models:
         mod = model(name, crystal)
         with warnings.catch_warnings():
@@ -325,9 +407,19 @@ def long_wavelength(
         vec = sol.eigenvectors[0]
         if vec.shape[0] == 3:
             vec = np.concatenate([vec, np.zeros_like(vec)], axis=0)
-        perm = _pair(ref6, vec, [range(3), range(3, 6)])
+        perm = _pair(ref6[:, :6], vec, [range(3), range(3, 6)])
         om = sol.omega[:, perm]
-        branches[mod.name] = _limits(
-            q, om, vec[:, perm], sol.labels[0][perm], mod.micropolar, a, sol.unstable[:, perm]
-        )
-    return LongWavelength(n_hat, a, branches, ka, extra=extra)
+        branches[mod.name] = _limits(q, om, sol.labels[0][perm], a, sol.unstable[:, perm])
+    out = LongWavelength(
+        n_hat,
+        a,
+        branches,
+        ka,
+        extra=extra,
+        description=described,
+        n_long_wave=3 + len(unmatched),
+        unmatched=unmatched,
+    )
+    if unmatched and models:
+        warnings.warn(out.note(), LongWaveWarning, stacklevel=2)
+    return out
