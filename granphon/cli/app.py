@@ -19,7 +19,7 @@ from ..errors import GranphonError
 __all__ = ["SUBCOMMANDS", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``granphon --help`` lists them.
-SUBCOMMANDS = ["bands", "long_wavelength", "simulate", "dos", "figures"]
+SUBCOMMANDS = ["bands", "long_wavelength", "simulate", "dos", "mode", "figures"]
 
 
 def _commands() -> Iterator[type]:
