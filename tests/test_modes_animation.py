@@ -214,7 +214,19 @@ def test_cli_fractional_k_and_trajectory(tmp_path, fcc_crystal):
     k = np.array([0.25, 0, 0]) @ fcc_crystal.reciprocal_cell
     assert len(images) == 5
     np.testing.assert_allclose(images[0].info["k"], k)
-    assert images[0].info["label"] == "L"
+    assert images[0].info["mode"] == f"L (branch {images[0].info['branch']})"
+
+
+def test_trajectory_at_gamma_keeps_the_label_and_a_nan_time(fcc_crystal, tmp_path):
+    """Zero frequency: no period (time NaN), frames still sweep the phase; a label ``T``
+    must not come back as a boolean."""
+    shape = mode_shape(fcc_crystal, "G", "T")
+    save_mode(shape, tmp_path / "g.extxyz", n_frames=4)
+    images = ase.io.read(tmp_path / "g.extxyz", index=":")
+    assert images[0].info["mode"] == "T (branch 0)" and np.isnan(images[1].info["time"])
+    u = [im.arrays["displacement"][0] for im in images]
+    np.testing.assert_allclose(u[0], -u[2], atol=1e-15)  # half a cycle apart
+    assert np.linalg.norm(u[0]) == pytest.approx(0.25 * A)
 
 
 @pytest.mark.parametrize(

@@ -160,6 +160,9 @@ class Command:
             raise GranphonError(f"{_OPTIONS.get(word, '--k')}: {exc}") from None
         if shape.note:
             print(f"note: {shape.note}")
+        hidden = _out_of_plane(shape, args.projection)
+        if hidden:
+            print(f"note: {hidden}")
         options = dict(n_frames=args.frames, projection=args.projection, name=args.lattice)
         region = "box" if args.supercell is None else "supercell"
         save_mode(
@@ -182,6 +185,25 @@ _OPTIONS = {
     "fraction": "--exaggerate",
     "max_angle": "--max-angle",
 }
+
+
+def _out_of_plane(shape, projection: str) -> str:
+    """A note when most of the displacement is along the viewing axis (invisible)."""
+    import numpy as np
+
+    from granphon.plotting.modes import view_axes
+
+    if projection == "3d" or shape.scale_u == 0:
+        return ""
+    depth = view_axes(shape, projection)[2]
+    u = np.abs(shape.cell_amplitude[:, :3]) ** 2
+    if u[:, depth].sum() <= 0.5 * u.sum():
+        return ""
+    axis = "xyz"[depth]
+    return (
+        f"the displacement is mostly along {axis}, the viewing axis: it hardly shows; "
+        f"try --projection {'z' if axis != 'z' else 'y'} or 3d"
+    )
 
 
 def _branch(text: str):

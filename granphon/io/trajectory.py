@@ -7,10 +7,12 @@ Per frame: positions (m) displaced by the exaggerated ``u``, and per-bead column
 ``displacement`` (m, exaggerated), ``rotation`` (rotation vector, rad, exaggerated),
 ``diameter`` (m), ``radius`` (m), ``density`` (kg/m^3), ``bead`` (index in the
 crystal's cell); the comment line carries ``time`` (s), ``frame``, ``omega`` (rad/s),
-``frequency_Hz``, ``k`` (rad/m), ``branch`` and ``label``.  Unlike ``ase.io.write``
-(``%16.8f``, i.e. 1e-8 m in metres) every number is written with 17 significant
-digits, so the displacements read back exactly (ASE's own precision would be
-enough to look at positions, not to analyse displacements of micrometres).
+``frequency_Hz``, ``k`` (rad/m), ``branch`` and ``mode`` (label and branch,
+``"TR (branch 2)"``: a bare ``T`` would be read back by ASE as the boolean true;
+``time`` is NaN for a zero-frequency mode).  Unlike ``ase.io.write`` (``%16.8f``,
+i.e. 1e-8 m in metres) every number is written with 17 significant digits, so the
+displacements read back exactly (ASE's own precision would be enough to look at
+positions, not to analyse displacements of micrometres).
 """
 
 from __future__ import annotations
@@ -60,7 +62,7 @@ def _frame_text(shape: ModeShape, frame: int, n_frames: int) -> str:
         "frequency_Hz": shape.frequency,
         "k": shape.k,
         "branch": shape.branch,
-        "label": shape.label,
+        "mode": f"{shape.label} (branch {shape.branch})",
         "pbc": shape.atoms.pbc,
     }
     header = (

@@ -134,7 +134,12 @@ class ModeDrawing:
             for circle, line, c, t in zip(self.beads, self.markers, centre, tip, strict=True):
                 circle.center = (c[h], c[v])
                 line.set_data([c[h], t[h]], [c[v], t[v]])
-        self.time_text.set_text(f"t = {frame}/{n_frames} T")
+        zero = self.shape.omega <= 0
+        self.time_text.set_text(
+            f"phase {frame}/{n_frames} of a cycle (zero frequency)"
+            if zero
+            else f"t = {frame}/{n_frames} T"
+        )
         return [*self.beads, *self.markers, self.time_text]
 
     def _rest_radius(self) -> np.ndarray:
