@@ -260,3 +260,22 @@ def test_api_bad_input(fcc_crystal):
         mode_shape(fcc_crystal, "X", 0, scaling="loud")
     with pytest.raises(GranphonError, match="projection"):
         draw_mode(mode_shape(fcc_crystal, "X", 0), projection="w")
+
+
+def test_only_periodic_directions_are_repeated():
+    """Slabs (issue 10): a direction with pbc false gets one cell, and asking for more
+    is an error naming the supercell (a stand-in crystal: GranularCrystal is 3D-periodic
+    for now)."""
+    from types import SimpleNamespace
+
+    from granphon.modeshape import _check_repeats
+
+    cell = np.diag([A, A, 10 * A])
+    slab = SimpleNamespace(
+        cell=cell, diameter=np.array([A]), atoms=SimpleNamespace(pbc=np.array([1, 1, 0], bool))
+    )
+    k = np.array([np.pi / A, 0.0, 0.0])  # zone boundary along x
+    reps, periodic = default_repeats(slab, k)
+    assert reps[2] == 1 and reps[0] % 2 == 0 and reps[1] >= 4 and periodic
+    with pytest.raises(GranphonError, match="supercell.*periodic"):
+        _check_repeats(slab, k, (2, 2, 2))
