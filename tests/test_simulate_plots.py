@@ -25,8 +25,9 @@ def test_simulation_figure_has_log_map_branches_and_labelled_axes(small_run):
     assert len(lines) == 6
     k = lines[0].get_xdata()
     expected = small_run.crystal.omega(k[:, None] * np.array([1.0, 0, 0])) / (2e3 * np.pi)
+    # branches are connected by eigenvector overlap: at each k the same six values
     got = np.stack([ln.get_ydata() for ln in lines], 1)
-    assert np.allclose(got, expected)
+    assert np.allclose(np.sort(got, axis=1), expected)
     assert len(fig.axes) == 2  # the colour bar
     plt.close(fig)
 

@@ -73,6 +73,7 @@ class Command:
 
         from granphon.bands import DEFAULT_PATHS
         from granphon.plotting import plot_bands, save_figure
+        from granphon.plotting.bands import contact_title
 
         check_outputs(args, ("csv", "json"))
         crystal = crystal_from_args(args)
@@ -89,12 +90,7 @@ class Command:
 
             models = [model(n.strip(), crystal) for n in names]
             overlay_models(ax, bs, models, unit=args.unit, omega_ref=bs.omega_ref)
-        c = crystal.contact
-        ax.set_title(
-            f"{args.lattice}: $k_n$ = {c.k_n:.4g} N/m, $k_s$ = {c.k_s:.4g} N/m, "
-            f"$g_b$ = {c.g_b:.3g}, $g_t$ = {c.g_t:.3g} N m/rad",
-            fontsize="small",
-        )
+        ax.set_title(contact_title(args.lattice, crystal.contact))
         save_figure(fig, args.out)
         print(f"wrote {args.out}")
         if args.data:

@@ -6,7 +6,14 @@ import os
 
 from ..io.output import check_output_paths
 from .continuum import CONTINUUM_FIGURES, make_figures
-from .paper import DISCRETE_FIGURES, SIMULATION_FIGURES, discrete_figures, simulation_figures
+from .paper import (
+    DISCRETE_FIGURES,
+    HERTZ_FIGURE,
+    SIMULATION_FIGURES,
+    discrete_figures,
+    hertz_figure,
+    simulation_figures,
+)
 from .summary import SUMMARY, summary_table
 
 __all__ = ["make_all"]
@@ -25,7 +32,8 @@ def make_all(
         Overwrite existing files; without it, any existing output file is an error,
         raised before any work (:func:`granphon.io.check_output_paths`).
     simulation : bool
-        Also run the time-domain simulations of Figs. 4-5 (the slow part).
+        Also run the time-domain simulations of Figs. 4-5 and the Hertz run of
+        docs/simulation.md (the slow part).
     progress : bool
         Show a progress bar.
 
@@ -36,7 +44,8 @@ def make_all(
     """
     from tqdm.auto import tqdm
 
-    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + (SIMULATION_FIGURES if simulation else ())
+    sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
+    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + sims
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
@@ -44,6 +53,7 @@ def make_all(
     ]
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))
+        steps.append(lambda: hertz_figure(outdir, force=force))
     paths = []
     for step in tqdm(steps, desc="paper figures", disable=not progress):
         paths += step()

@@ -28,7 +28,14 @@ if TYPE_CHECKING:
     from ..bands import BandStructure
     from ..crystal import GranularCrystal
 
-__all__ = ["discrete_figures", "simulation_figures", "DISCRETE_FIGURES", "SIMULATION_FIGURES"]
+__all__ = [
+    "discrete_figures",
+    "simulation_figures",
+    "hertz_figure",
+    "DISCRETE_FIGURES",
+    "SIMULATION_FIGURES",
+    "HERTZ_FIGURE",
+]
 
 #: Files written by :func:`discrete_figures`.
 DISCRETE_FIGURES = ("paper_fig2_discrete_frictional.png", "paper_fig3_discrete_rolling.png")
@@ -42,6 +49,9 @@ _SIMULATIONS = (
 )
 SIMULATION_FIGURES = tuple(name for name, _, _ in _SIMULATIONS)
 
+#: The large-amplitude Hertz run of docs/simulation.md (L kick of 3 cm/s, contacts open).
+HERTZ_FIGURE = "simulation_hertz_L.png"
+
 
 def _discrete_panel(
     ax: Axes,
@@ -52,14 +62,17 @@ def _discrete_panel(
 ) -> BandStructure:
     from ..analytic import DiscreteFCC
     from ..plotting import plot_bands
+    from ..plotting.maps import spread
 
     bs = crystal.band_structure("GX", 300)
-    plot_bands(bs, ax, unit="normalized", omega_ref=omega_ref, color_by=None, linewidth=1.5)
-    ax.plot([], [], "k-", label="discrete model")
+    plot_bands(
+        bs, ax, unit="normalized", omega_ref=omega_ref, color_by=None, linewidth=1.5, legend=False
+    )
     kx = np.abs(bs.kpts[:, 0])
     cf = DiscreteFCC.from_crystal(crystal)
     approx = cf.long_wave_dispersion(kx)
     keep = kx * DIAMETER < 2.2
+    ends = []
     for i, (lab, w) in enumerate(approx.items()):
         ax.plot(
             bs.distance[keep],
@@ -67,13 +80,19 @@ def _discrete_panel(
             **approx_style,
             label="long-wavelength approximation" if i == 0 else None,
         )
+        ends.append((lab, w[keep][-1] / omega_ref))
+    # the branch names, pushed apart where approximations end close together (R, RT)
+    top = max(ax.get_ylim()[1], max(y for _, y in ends))
+    placed = spread([y for _, y in ends], 0.06 * top)
+    for (lab, _), y in zip(ends, placed, strict=True):
         ax.annotate(
             lab,
-            (bs.distance[keep][-1], w[keep][-1] / omega_ref),
+            (bs.distance[keep][-1], y),
             fontsize=8,
             color=approx_style["color"],
-            xytext=(3, 0),
+            xytext=(5, 0),
             textcoords="offset points",
+            va="center",
         )
     if frictional is not None:
         fb = frictional.band_structure("GX", 300)
@@ -112,6 +131,8 @@ def discrete_figures(outdir: str | os.PathLike, force: bool = False) -> list[str
 
     from ..analytic import DiscreteFCC
     from ..plotting import save_figure
+    from ..plotting.bands import place_legend
+    from .continuum import figure_legend
 
     fig2, fig3 = check_output_paths([os.path.join(outdir, n) for n in DISCRETE_FIGURES], force)
     friction = paper_crystal()
@@ -119,9 +140,10 @@ def discrete_figures(outdir: str | os.PathLike, force: bool = False) -> list[str
     fig, ax = plt.subplots(figsize=(6.2, 4.6))
     _discrete_panel(ax, friction, ref, {"color": "#CC0000", "ls": "--", "lw": 1.2})
     ax.set_title(
-        r"FCC along x, frictional, $\nu = 0.3$ ($\Delta_K \simeq 0.82$)", fontsize="medium"
+        r"FCC along x, frictional, $\nu = 0.3$: $\Delta_K = K_S/K_N \simeq 0.82$",
+        fontsize="medium",
     )
-    ax.legend(loc="lower right", fontsize="small")
+    place_legend(ax)
     paths = [save_figure(fig, fig2)]
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
     for ax, (tag, rel) in zip(axes, ROLLING, strict=True):
@@ -134,7 +156,12 @@ def discrete_figures(outdir: str | os.PathLike, force: bool = False) -> list[str
         )
         frac = "/10" if rel == 0.1 else ""
         ax.set_title(f"({tag}) $G_B = K_N a^2{frac}$, $G_T = K_S a^2{frac}$", fontsize="medium")
-    axes[0].legend(loc="lower right", fontsize="small")
+    figure_legend(fig, axes, ncol=3, y=0.0)
+    fig.suptitle(
+        r"FCC along x, rolling and twisting resistant contacts ($\Delta_K = K_S/K_N \simeq "
+        r"0.82$, $a$ the bead diameter)",
+        fontsize="medium",
+    )
     fig.tight_layout()
     paths.append(save_figure(fig, fig3))
     return paths
@@ -184,3 +211,35 @@ def simulation_figures(
         )
         paths.append(save_figure(fig, path))
     return paths
+
+
+def hertz_figure(
+    outdir: str | os.PathLike, n_layers: int = 200, n_samples: int = 2048, force: bool = False
+) -> list[str]:
+    """``simulation_hertz_L.png`` (docs/simulation.md): the paper's crystal with the
+    Hertz normal force around the static overlap, L kick of 3 cm/s (the contacts open),
+    its 2D-FFT map averaged over 2x2 bins (the broadband map's side lobes otherwise
+    alternate bin by bin, a moire).  Same as ``granphon simulate fcc --excitation L
+    --nonlinear --amplitude 3e-2``.  Returns the written path in a list."""
+    import matplotlib.pyplot as plt
+
+    from ..contacts import HertzMindlin
+    from ..paper import POISSON, STATIC_FORCE, YOUNG
+    from ..plotting import plot_simulation, save_figure
+    from ..simulate import wave_propagation
+
+    (path,) = check_output_paths([os.path.join(outdir, HERTZ_FIGURE)], force)
+    result = wave_propagation(
+        paper_crystal(),
+        "L",
+        n_layers=n_layers,
+        n_samples=n_samples,
+        sample_dt=1e-6,
+        amplitude=3e-2,
+        nonlinear=HertzMindlin(YOUNG, POISSON, STATIC_FORCE),
+        progress=False,
+    )
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    title = f"FCC along x, Hertz contacts, L kick 3 cm/s, {result.supercell.n_beads} beads"
+    plot_simulation(result, ax=ax, title=title, smooth=2)
+    return [save_figure(fig, path)]

@@ -44,6 +44,7 @@ _INTRO = (
     "polynomial fit of omega(k) at small k, `granphon.continuum.long_wavelength`). "
     "Status compares each printed form with granphon (relative 1e-3 for frequencies, "
     "1e-5 for coefficients); see docs/paper-notes.md for the corrected forms.\n\n"
+    "Frequencies are cyclic, f = omega / 2 pi, in kHz.\n\n"
     "Regenerate: `granphon figures --out docs/figures --force`.\n\n"
 )
 
@@ -114,12 +115,22 @@ def _cutoff_rows(case: str, crystal: GranularCrystal) -> list[tuple[str, ...]]:
     printed["TR"] = (*lo, "eqcutoffRTTR1/2")
     khz = frequency_factor("kHz")
     rows = [
-        _row(case, f"omega_{n}^c (kHz)", printed[n][2], printed[n][:2], at_x[n], ".3f", khz)
+        _row(
+            case,
+            f"f_{n}^c = omega_{n}^c / 2 pi (kHz)",
+            printed[n][2],
+            printed[n][:2],
+            at_x[n],
+            ".3f",
+            khz,
+        )
         for n in ("L", "TR", "RT", "R")
     ]
     w0 = crystal.omega(np.zeros(3))[3:].mean()
     p0 = (np.sqrt(40 * k_s / m), np.sqrt(240 * k_s / prho))
-    rows.append(_row(case, "omega_RT,R(0) (kHz)", "eqcutoffkzerocoh", p0, w0, ".3f", khz))
+    rows.append(
+        _row(case, "f_RT,R(0) = omega_RT,R(0) / 2 pi (kHz)", "eqcutoffkzerocoh", p0, w0, ".3f", khz)
+    )
     return rows
 
 

@@ -14,20 +14,31 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
     from ..bands import BandStructure
+    from ..contacts import ContactLaw
 
-__all__ = ["frequency_axis", "plot_bands", "tick_text", "LABEL_COLORS", "UNITS"]
+__all__ = [
+    "frequency_axis",
+    "plot_bands",
+    "tick_text",
+    "place_legend",
+    "contact_title",
+    "LABEL_COLORS",
+    "UNITS",
+]
 
 #: Units of a plotted frequency axis: the table of :mod:`granphon.units`, and
 #: ``"normalized"`` (``omega / omega_L^c``).
 UNITS = (*FREQUENCY_UNITS, "normalized")
 
-#: Colours of the paper's mode labels (colour-blind safe).
+#: Colours of the paper's mode labels (Okabe-Ito, colour-blind safe), disjoint from the
+#: continuum overlays of :data:`granphon.plotting.continuum.MODEL_STYLES` (black, grey,
+#: green, brown).
 LABEL_COLORS = {
     "L": "#0072B2",
-    "TR": "#009E73",
+    "TR": "#E69F00",
     "RT": "#D55E00",
     "R": "#CC79A7",
-    "T": "#009E73",
+    "T": "#E69F00",
     "W": "#D55E00",
 }
 
@@ -56,12 +67,50 @@ def frequency_axis(
     if unit == "normalized":
         if omega_ref is None or not np.isfinite(omega_ref) or omega_ref <= 0:
             raise GranphonError("normalized frequencies need a positive omega_ref (rad/s)")
-        return np.asarray(omega, float) / omega_ref, r"$\omega / \omega_L^c$"
+        return np.asarray(omega, float) / omega_ref, normalized_label(omega_ref)
     if unit not in FREQUENCY_UNITS:
         raise GranphonError(f"unknown frequency unit {unit!r}: use one of {', '.join(UNITS)}")
     if unit == "rad/s":
         return convert_frequency(omega, unit), r"angular frequency $\omega$ (rad/s)"
     return convert_frequency(omega, unit), f"frequency $f$ ({unit})"
+
+
+def normalized_label(omega_ref: float) -> str:
+    """Axis label of ``omega / omega_L^c`` that defines ``omega_L^c`` and gives its value."""
+    khz = omega_ref / (2e3 * np.pi)
+    return (
+        r"$\omega / \omega_L^c$" + "\n"
+        rf"($\omega_L^c$ = top of the L branch = $2\pi \times {khz:.1f}$ kHz)"
+    )
+
+
+def place_legend(ax: Axes, ncol: int = 2, **kwargs):
+    """The legend of a granphon figure, outside the data: below the axes (clear of a
+    colour bar on the right), collecting every labelled artist of ``ax``."""
+    kwargs.setdefault("fontsize", "small")
+    return ax.legend(
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.13),
+        ncol=ncol,
+        frameon=False,
+        **kwargs,
+    )
+
+
+def contact_title(lattice: str, contact: ContactLaw) -> str:
+    """A legible title for a packing and its contact law: ``fcc: k_n = 205.1 kN/m,
+    ...`` (stiffnesses in kN/m, rolling/twisting in N m/rad in mathtext powers of ten)."""
+
+    def power(v: float) -> str:
+        if v == 0:
+            return "0"
+        e = int(np.floor(np.log10(abs(v))))
+        return rf"{v / 10**e:.3g} \times 10^{{{e}}}"
+
+    return (
+        rf"{lattice}: $k_n$ = {contact.k_n / 1e3:.1f} kN/m, $k_s$ = {contact.k_s / 1e3:.1f} kN/m,"
+        rf" $g_b$ = ${power(contact.g_b)}$, $g_t$ = ${power(contact.g_t)}$ N m/rad"
+    )
 
 
 def tick_text(label: str) -> str:
@@ -90,6 +139,7 @@ def plot_bands(
     linewidth: float = 1.6,
     colorbar: bool = True,
     legend: bool = True,
+    color: str = "k",
 ):
     """Draw a :class:`~granphon.bands.BandStructure`.
 
@@ -103,7 +153,11 @@ def plot_bands(
     color_by : {"character", "label", None}
         ``character`` colours each point by its rotational fraction of the kinetic
         energy (0 = pure translation, 1 = pure rotation); ``label`` by the paper's
-        labels L, TR, RT, R; ``None`` draws black lines.
+        labels L, TR, RT, R; ``None`` draws plain lines in ``color``.
+    legend : bool
+        Draw the legend below the axes (:func:`place_legend`): the discrete bands'
+        entry (one per label with ``color_by="label"``) and every labelled artist
+        already on ``ax``.  Overlays drawn later call :func:`place_legend` again.
 
     Returns
     -------
@@ -111,7 +165,6 @@ def plot_bands(
     """
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
-    from matplotlib.lines import Line2D
 
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4.5))
@@ -137,7 +190,7 @@ def plot_bands(
                 seg, colors=[LABEL_COLORS.get(s, "k") for s in lab], linewidth=linewidth
             )
         else:
-            lc = LineCollection(seg, colors="k", linewidth=linewidth)
+            lc = LineCollection(seg, colors=color, linewidth=linewidth)
         ax.add_collection(lc)
     ax.set_xlim(x[0], x[-1])
     top = np.nanmax(y) if np.isfinite(np.nanmax(y)) else 1.0
@@ -152,13 +205,14 @@ def plot_bands(
         sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, 1))
         cb = ax.figure.colorbar(sm, ax=ax, pad=0.02)
         cb.set_label("rotational fraction of kinetic energy")
-    if color_by == "label" and legend:
-        present = [s for s in ("L", "TR", "RT", "R", "T", "W") if np.any(bs.labels == s)]
-        ax.legend(
-            [Line2D([], [], color=LABEL_COLORS[s], lw=2) for s in present],
-            present,
-            loc="best",
-            fontsize="small",
-            title="mode",
-        )
+    if color_by == "label":
+        for s in ("L", "TR", "RT", "R", "T", "W"):
+            if np.any(bs.labels == s):
+                ax.plot([], [], color=LABEL_COLORS[s], lw=2, label=f"discrete, {s} mode")
+    elif color_by == "character":
+        ax.plot([], [], color=cmap(0.0), lw=2, label="discrete (colour: rotational fraction)")
+    else:
+        ax.plot([], [], color=color, lw=linewidth, label="discrete")
+    if legend:
+        place_legend(ax)
     return ax

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import GranphonError
-from .bands import frequency_axis
+from .bands import frequency_axis, place_legend
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -22,15 +22,62 @@ if TYPE_CHECKING:
     from ..continuum import ContinuumModel, LongWavelength
     from ..crystal import GranularCrystal
 
-__all__ = ["overlay_models", "overlay_long_wave", "MODEL_STYLES", "long_wave_curves"]
+__all__ = [
+    "overlay_models",
+    "overlay_long_wave",
+    "MODEL_STYLES",
+    "OVERLAY_COLORS",
+    "long_wave_curves",
+    "unstable_mask",
+]
 
-#: Line styles of the continuum models (colour-blind safe).
+#: Line styles of the continuum models: colours outside the coolwarm map of the bands
+#: and disjoint from :data:`granphon.plotting.bands.LABEL_COLORS`, each with its own
+#: dash pattern.
 MODEL_STYLES = {
-    "classical": {"color": "#999999", "ls": (0, (1, 1)), "lw": 1.4},
-    "cosserat": {"color": "#0072B2", "ls": "--", "lw": 1.5},
-    "enhanced": {"color": "#D55E00", "ls": "-.", "lw": 1.5},
-    "second-gradient": {"color": "#009E73", "ls": ":", "lw": 1.8},
+    "classical": {"color": "#777777", "ls": (0, (1, 1.5)), "lw": 1.5},
+    "cosserat": {"color": "#000000", "ls": (0, (5, 2.5)), "lw": 1.4},
+    "enhanced": {"color": "#1B7F3B", "ls": (0, (7, 2, 1.5, 2)), "lw": 1.6},
+    "second-gradient": {"color": "#8C510A", "ls": (0, (3, 1.5, 1, 1.5, 1, 1.5)), "lw": 1.6},
 }
+
+#: Colours of the continuum overlays (for checks against the band colours).
+OVERLAY_COLORS = tuple(st["color"] for st in MODEL_STYLES.values())
+
+#: A branch steeper than this (plotted units, relative to the axes' ranges) next to an
+#: unstable point belongs to the instability (omega = sqrt(omega^2) as omega^2 -> 0).
+_STEEP = 4.0
+
+
+def unstable_mask(x: np.ndarray, y: np.ndarray, unstable: np.ndarray) -> np.ndarray:
+    """Points of one branch drawn as "unstable": where ``omega^2 < 0`` (``unstable``)
+    and the near-vertical runs next to them, where ``omega`` collapses to zero.
+
+    ``x`` (N,), ``y`` (N,) plotted values; ``unstable`` (N,) bool.
+    """
+    mask = np.asarray(unstable, bool).copy()
+    if not mask.any() or len(x) < 2:
+        return mask
+    ok = np.isfinite(y)
+    span_y = np.ptp(y[ok]) if ok.any() else 1.0
+    slope = np.abs(np.diff(y)) * np.ptp(x) / (np.abs(np.diff(x)) * span_y + 1e-300)
+    steep = np.zeros(len(x), bool)
+    steep[:-1] |= slope > _STEEP
+    steep[1:] |= slope > _STEEP
+    for _ in range(len(x)):  # grow the unstable set through adjacent steep points
+        grown = mask | (steep & _neighbours(mask))
+        if (grown == mask).all():
+            break
+        mask = grown
+    return mask
+
+
+def _neighbours(mask: np.ndarray) -> np.ndarray:
+    """Points next to a True point of ``mask`` (no wrap-around)."""
+    out = np.zeros_like(mask)
+    out[1:] |= mask[:-1]
+    out[:-1] |= mask[1:]
+    return out
 
 
 def overlay_models(
@@ -64,8 +111,10 @@ def overlay_models(
     -------
     list of matplotlib Line2D, one per model (the first branch's line).
 
-    Unstable branches (``omega^2 < 0``) are not drawn where unstable; the legend marks
-    such a model with "(unstable at large k)".
+    Unstable branches are clipped where ``omega^2 < 0`` and drawn thin and dotted on
+    the near-vertical fall of ``omega`` to zero next to it (:func:`unstable_mask`); the
+    legend marks such a model with "(dotted: unstable ...)".  The
+    legend goes below the axes (:func:`~granphon.plotting.bands.place_legend`).
     """
     from .. import continuum
 
@@ -82,22 +131,34 @@ def overlay_models(
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", continuum.ContinuumInstabilityWarning)
             sol = mod.solve(bs.kpts, warn=False)
-        omega = np.where(sol.unstable, np.nan, sol.omega)
-        y, _ = frequency_axis(omega, unit, ref)
+        y, _ = frequency_axis(np.abs(sol.omega), unit, ref)
         style = dict(MODEL_STYLES.get(mod.name, {"color": "k", "ls": "--"}))
         style.update((styles or {}).get(mod.name, {}))
-        label = mod.title + (" (unstable at large k)" if sol.unstable.any() else "")
-        first = None
-        for b in range(y.shape[1]):
-            for seg in np.split(np.arange(len(x)), breaks):
-                (line,) = ax.plot(
-                    x[seg], y[seg, b], **style, label=label if first is None else None
-                )
-                first = first or line
-        handles.append(first)
+        handles.append(_draw_model(ax, x, y, sol.unstable, breaks, mod.title, style))
     if legend:
-        ax.legend(loc="best", fontsize="small")
+        place_legend(ax)
     return handles
+
+
+def _draw_model(ax, x, y, unstable, breaks, title, style):
+    """Each branch of one model: solid (in its style) where stable, nothing where
+    ``omega^2 < 0``, thin and dotted where ``omega`` collapses to zero next to it;
+    returns the legend handle."""
+    masks = [unstable_mask(x, y[:, b], unstable[:, b]) for b in range(y.shape[1])]
+    shaky = any(m.any() for m in masks)
+    label = title + (" (dotted: near $\\omega^2 < 0$, unstable)" if shaky else "")
+    faded = {"color": style.get("color", "k"), "ls": ":", "lw": 0.9, "alpha": 0.6}
+    first = None
+    for b, mask in enumerate(masks):
+        for seg in np.split(np.arange(len(x)), breaks):
+            stable = np.where(mask[seg], np.nan, y[seg, b])
+            (line,) = ax.plot(x[seg], stable, **style, label=label if first is None else None)
+            first = first or line
+            if mask[seg].any():
+                # the unstable run joined to its stable neighbours, dotted
+                near = (mask[seg] | _neighbours(mask[seg])) & ~unstable[seg, b]
+                ax.plot(x[seg], np.where(near, y[seg, b], np.nan), **faded)
+    return first
 
 
 def long_wave_curves(lw: LongWavelength, q: np.ndarray, name: str = "discrete") -> np.ndarray:
@@ -141,10 +202,14 @@ def overlay_long_wave(
     x = np.asarray(bs.distance)
     at_gamma = np.flatnonzero(kn < 1e-9 / a)
     default = {
-        "discrete": {"color": "#CC0000", "ls": "--", "lw": 1.3},
-        "cosserat": {"color": "#0072B2", "ls": "none", "marker": ".", "ms": 3},
-        "enhanced": {"color": "#D55E00", "ls": "none", "marker": ".", "ms": 3},
+        "discrete": {"color": "#CC0000", "ls": (0, (4, 2)), "lw": 1.4, "zorder": 4},
     }
+    for name in names:  # a model's approximation: small open markers in its colour
+        color = MODEL_STYLES.get(name, {"color": "k"})["color"]
+        default.setdefault(
+            name,
+            {"color": color, "ls": "none", "marker": "o", "ms": 3.2, "mfc": "none", "mew": 0.8},
+        )
     labelled = set()
     models = [n for n in names if n != "discrete"]
     for g in at_gamma:
@@ -180,8 +245,9 @@ def overlay_long_wave(
                 style.update((styles or {}).get(name, {}))
                 title = "discrete" if name == "discrete" else MODELS[name].title
                 lab = f"{title} long-wave approx." if name not in labelled else None
+                every = max(1, len(sel) // 12) if style.get("ls") == "none" else 1
                 for b in range(y.shape[1]):
-                    ax.plot(x[sel], y[:, b], **style, label=lab if b == 0 else None)
+                    ax.plot(x[sel][::every], y[::every, b], **style, label=lab if b == 0 else None)
                 labelled.add(name)
     if legend:
-        ax.legend(loc="best", fontsize="small")
+        place_legend(ax)

@@ -91,9 +91,20 @@ def plot_dos(
         ax.set_ylabel(dos_label)
         ax.set_xlim(0, top)
         ax.set_ylim(bottom=0)
+    _clean_ticks(ax.xaxis if vertical else ax.yaxis)
     mesh = "x".join(str(m) for m in dos.mesh)
     ax.legend(title=f"{mesh} mesh, {dos.method}", fontsize="small", title_fontsize="small")
     return ax
+
+
+def _clean_ticks(axis) -> None:
+    """Tick labels of a DOS axis: a common power of ten (``x 10^-5``) instead of
+    ``0.000025`` when the values (per Hz) are small or large."""
+    from matplotlib.ticker import ScalarFormatter
+
+    fmt = ScalarFormatter(useMathText=True)
+    fmt.set_powerlimits((-2, 3))
+    axis.set_major_formatter(fmt)
 
 
 def plot_slowness(surface: SlownessSurface, ax: Axes | None = None, kind: str = "slowness"):

@@ -22,7 +22,14 @@ if TYPE_CHECKING:
 
     from ..simulate import WavePropagation
 
-__all__ = ["plot_dispersion_map", "plot_simulation", "overlay_branches", "K_UNITS"]
+__all__ = [
+    "plot_dispersion_map",
+    "plot_simulation",
+    "overlay_branches",
+    "branch_coupling",
+    "spread",
+    "K_UNITS",
+]
 
 #: Wave-number axes: rad/m, or ``k d / pi`` (1 at the edge of the layers' zone, X for
 #: the paper's FCC along x).
@@ -52,6 +59,7 @@ def plot_dispersion_map(
     dynamic_range: float = 4.0,
     cmap: str = "magma",
     colorbar: bool = True,
+    smooth: int = 1,
 ):
     """Draw a dispersion map (from :func:`granphon.simulate.dispersion_map`) in log scale.
 
@@ -74,6 +82,11 @@ def plot_dispersion_map(
         Matplotlib colour map.
     colorbar : bool
         Add a colour bar labelled in decades (log10 of the relative magnitude).
+    smooth : int
+        Average the magnitude over ``smooth x smooth`` neighbouring bins before
+        drawing (1: none).  A broadband (e.g. Hertz, contacts opening) map has a
+        bin-to-bin checkerboard of FFT side lobes that reads as a moire; ``2``
+        removes it; the colour bar says so.
 
     Returns
     -------
@@ -91,6 +104,12 @@ def plot_dispersion_map(
         _, ax = plt.subplots(figsize=(6, 4.5))
     x, xlabel = _k_axis(k, k_unit, layer_spacing)
     y, ylabel = frequency_axis(omega, unit, omega_ref)
+    if not (isinstance(smooth, int | np.integer) and smooth >= 1):
+        raise GranphonError(f"smooth must be a positive number of bins, got {smooth!r}")
+    if smooth > 1:
+        from scipy.ndimage import uniform_filter
+
+        mag = uniform_filter(mag, size=smooth, mode="nearest")
     top = float(np.max(mag)) if np.max(mag) > 0 else 1.0
     rel = np.clip(mag / top, 10.0**-dynamic_range, None)
     mesh = ax.pcolormesh(
@@ -101,14 +120,17 @@ def plot_dispersion_map(
         cmap=cmap,
         norm=LogNorm(vmin=10.0**-dynamic_range, vmax=1.0),
         rasterized=True,
+        antialiased=False,  # antialiased cell edges of a fine map alias (moire)
+        linewidth=0,
     )
     ax.set_xlim(x[0], x[-1])
     ax.set_ylim(0, y[-1])
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if colorbar:
-        cb = ax.figure.colorbar(mesh, ax=ax, pad=0.02)
-        cb.set_label("FFT magnitude (relative to its maximum)")
+        cb = ax.figure.colorbar(mesh, ax=ax, pad=0.08)
+        avg = f", {smooth}x{smooth}-bin average" if smooth > 1 else ""
+        cb.set_label(f"FFT magnitude (relative to its maximum{avg})")
     return ax
 
 
@@ -133,6 +155,120 @@ def overlay_branches(
     lines = ax.plot(x, y, color=color, **kwargs)
     lines[0].set_label(label)
     return lines[0]
+
+
+def spread(y: ArrayLike, gap: float) -> np.ndarray:
+    """Label positions near ``y`` (n,) with neighbours at least ``gap`` apart (same
+    order, same mean): for text labels at the ends of curves that meet."""
+    y = np.asarray(y, float)
+    order = np.argsort(y)
+    placed = y[order].copy()
+    for i in range(1, len(placed)):
+        placed[i] = max(placed[i], placed[i - 1] + gap)
+    placed += np.mean(y[order] - placed).clip(max=0) if len(y) else 0.0
+    for i in range(1, len(placed)):  # the shift may undo a gap at the bottom: redo
+        placed[i] = max(placed[i], placed[i - 1] + gap)
+    out = np.empty_like(y)
+    out[order] = placed
+    return out
+
+
+def branch_coupling(result: WavePropagation, k: ArrayLike):
+    """The discrete branches along the propagation direction, connected by
+    eigenvector overlap, and how strongly the run's kick couples to each.
+
+    Parameters
+    ----------
+    result : WavePropagation
+    k : array (n,)
+        Wave numbers, rad/m (ascending, from 0).
+
+    Returns
+    -------
+    omega : ndarray (n, nb), rad/s, band-connected
+    coupling : ndarray (nb,)
+        Largest fraction, over ``k``, of a mode's kinetic energy that the kick's
+        uniform velocity (or angular velocity) pattern carries: ``|<kick|mode>|^2``
+        with both normalised (1 for a mode that is exactly the kick; all ones for a
+        custom :class:`~granphon.simulate.InitialState`).
+    labels : ndarray (nb,) of str
+        Mode label (L, TR, RT, R) of each branch near ``k = 0`` (second point).
+    """
+    from ..bands import connect_bands
+    from ..simulate.excitation import resolve_excitation
+
+    sc = result.supercell
+    k = np.asarray(k, float)
+    modes = result.crystal.modes(k[:, None] * sc.direction, direction=sc.direction)
+    order = connect_bands(modes.eigenvectors)
+    # columns ascending near k = 0 (at k = 0 the acoustic triplet's basis is arbitrary)
+    first = min(1, len(k) - 1)
+    order = order[:, np.argsort(np.take(modes.omega[first], order[first]), kind="stable")]
+    take = np.take_along_axis
+    omega = take(modes.omega, order, 1)
+    vec = take(modes.eigenvectors, order[:, None, :], 2)  # (n, 6 n_basis, nb)
+    labels = take(modes.labels, order, 1)[first]
+    nb = omega.shape[1]
+    if not isinstance(result.excitation, str):
+        return omega, np.ones(nb), labels
+    kick = resolve_excitation(result.excitation).vector(np.vstack([sc.direction, sc.transverse]))
+    n_basis = vec.shape[1] // 6
+    pattern = np.tile(kick, n_basis) / np.sqrt(n_basis)
+    coupling = np.max(np.abs(np.einsum("d,kdb->kb", pattern, vec)) ** 2, axis=0)
+    # degenerate partners share their subspace's coupling (their basis is arbitrary)
+    for b in range(nb):
+        same = np.all(np.isclose(omega, omega[:, [b]], rtol=1e-9, atol=0), axis=0)
+        coupling[same] = coupling[same].max()
+    return omega, coupling, labels
+
+
+def _labelled_branches(ax, result, k_fine, unit, k_unit, omega_ref, color="#00d27a"):
+    """The branches over a map: coupled to the kick bold, the others faint; returns
+    the branch ends and names for :func:`_name_branches`."""
+    d = result.supercell.layer_spacing
+    omega, coupling, labels = branch_coupling(result, k_fine)
+    x, _ = _k_axis(k_fine, k_unit, d)
+    y, _ = frequency_axis(omega, unit, omega_ref)
+    strong = coupling > 0.05
+    for b in range(omega.shape[1]):
+        kw = {"lw": 1.4, "alpha": 1.0} if strong[b] else {"lw": 0.8, "alpha": 0.45}
+        ax.plot(x, y[:, b], ls="--", color=color, **kw)
+    ends, names, seen = [], [], set()
+    for b in np.argsort(y[-1]):
+        key = (labels[b], round(float(y[-1, b]), 6))
+        if key not in seen:
+            seen.add(key)
+            ends.append(y[-1, b])
+            names.append((labels[b], strong[b]))
+    return ends, names
+
+
+def _branch_keys(color="#00d27a"):
+    """Legend keys (not drawn on the axes) of the two branch styles."""
+    from matplotlib.lines import Line2D
+
+    return [
+        Line2D([], [], ls="--", color=color, lw=1.4, label="discrete branches the kick excites"),
+        Line2D([], [], ls="--", color=color, lw=0.8, alpha=0.45, label="other discrete branches"),
+    ]
+
+
+def _name_branches(ax, ends, names, top, color="#00d27a"):
+    placed = spread(np.asarray(ends), 0.045 * top)
+    x_end = ax.get_xlim()[1]
+    for y, (name, strong) in zip(placed, names, strict=True):
+        ax.annotate(
+            name,
+            (x_end, y),
+            xytext=(3, 0),
+            textcoords="offset points",
+            ha="left",
+            va="center",
+            fontsize=8,
+            color="k" if strong else "0.45",
+            fontweight="bold" if strong else "normal",
+            annotation_clip=False,
+        )
 
 
 def plot_simulation(
@@ -163,7 +299,9 @@ def plot_simulation(
         As in :func:`plot_dispersion_map`; ``unit="normalized"`` divides by the
         longitudinal cut-off along the direction (the highest L-labelled frequency).
     branches : bool
-        Overlay the discrete branches.
+        Overlay the discrete branches (:func:`branch_coupling`): those the kick
+        excites bold, the others faint, each named (L, TR, RT, R: its character near
+        ``k = 0``) at the right edge.
     title : str, optional
 
     Returns
@@ -193,13 +331,13 @@ def plot_simulation(
         dynamic_range=dynamic_range,
         **kwargs,
     )
-    if branches:
-        overlay_branches(
-            ax, k_fine, w_fine, unit=unit, k_unit=k_unit, layer_spacing=d, omega_ref=omega_ref
-        )
-        ax.legend(loc="upper left", fontsize="small", framealpha=0.8)
     top = min(omega[-1], ylim_margin * float(w_fine.max()))
-    ax.set_ylim(0, frequency_axis(np.array([top]), unit, omega_ref)[0][0])
+    top_plot = frequency_axis(np.array([top]), unit, omega_ref)[0][0]
+    ax.set_ylim(0, top_plot)
+    if branches:
+        ends, names = _labelled_branches(ax, result, k_fine, unit, k_unit, omega_ref)
+        _name_branches(ax, ends, names, top_plot)
+        ax.legend(handles=_branch_keys(), loc="upper left", fontsize="small", framealpha=0.85)
     if title is not None:
         ax.set_title(title)
     return ax
