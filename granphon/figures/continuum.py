@@ -200,11 +200,11 @@ def _directions_panel(ax, lattice: str, title: str, direction) -> None:
     ax.set_ylabel(r"$320\,\beta$")
     ax.set_xlim(0, 90)
     ax.axhline(0, color="0.8", lw=0.8, zorder=0)
+    ax.margins(y=0.1)
     for i, (x, ys, texts, side) in enumerate(ends):
-        color = MODEL_STYLES["cosserat"]["color"] if i == 2 else "0.25"
-        _end_labels(
-            ax, x, ys, [f"{t}" + (" (Coss.)" if i == 2 else "") for t in texts], [color] * 3, side
-        )
+        color = MODEL_STYLES["cosserat"]["color"] if i else "0.25"
+        names = [t + (" (Coss.)" if i else "") for t in texts]
+        _end_labels(ax, x, ys, names, [color] * 3, side)
 
 
 def _directions_figure() -> Figure:

@@ -91,15 +91,16 @@ def plot_dos(
         ax.set_ylabel(dos_label)
         ax.set_xlim(0, top)
         ax.set_ylim(bottom=0)
-    _clean_ticks(ax.xaxis if vertical else ax.yaxis)
+    _clean_ticks(ax.xaxis)
+    _clean_ticks(ax.yaxis)
     mesh = "x".join(str(m) for m in dos.mesh)
     ax.legend(title=f"{mesh} mesh, {dos.method}", fontsize="small", title_fontsize="small")
     return ax
 
 
 def _clean_ticks(axis) -> None:
-    """Tick labels of a DOS axis: a common power of ten (``x 10^-5``) instead of
-    ``0.000025`` when the values (per Hz) are small or large."""
+    """Tick labels of a DOS or frequency axis: a common power of ten (``x 10^-5``,
+    ``x 10^5``) instead of ``0.000025`` or ``140000`` (Hz)."""
     from matplotlib.ticker import ScalarFormatter
 
     fmt = ScalarFormatter(useMathText=True)
