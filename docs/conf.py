@@ -1,14 +1,67 @@
-"""Sphinx configuration: the API reference built from granphon's docstrings.
+"""Sphinx configuration: the Markdown pages (MyST) and the API reference from the docstrings.
 
-Build:  pip install ".[docs]" && sphinx-build -b html docs docs/_build/html
+Build:  pip install ".[docs]" && sphinx-build -W -b html docs docs/_build/html
 """
+
+import re
+
+from docutils import nodes
+from sphinx.transforms.post_transforms import SphinxPostTransform
 
 project = "granphon"
 author = "granphon developers"
-extensions = ["sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx.ext.mathjax",
-              "sphinx.ext.viewcode"]
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+]
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+root_doc = "index"
+# docs/figures/summary.md is a data file written by `granphon figures`, shown through the
+# gallery, not a page of its own.
+exclude_patterns = ["_build", "scripts", "figures"]
+
+myst_enable_extensions = ["dollarmath"]
+myst_heading_anchors = 3
+
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "show-inheritance": True}
 napoleon_numpy_docstring = True
-exclude_patterns = ["_build", "scripts", "figures", "**/*.md"]
+napoleon_google_docstring = False
+# Types in the docstrings are prose ("ndarray (n_beads, 3)", "float, optional"): keep them as
+# written rather than turning every word into a cross-reference.
+napoleon_preprocess_types = False
+nitpicky = False
+
 html_theme = "alabaster"
+html_title = "granphon"
+html_theme_options = {"page_width": "1100px", "sidebar_width": "230px"}
+
+# Array shapes in the docstrings' types name their axes (``ndarray (n_beads, 3)``,
+# ``array (n_layers, 6)``).  Sphinx's Python domain turns every word of a field type into a
+# cross-reference and, finding ``n_beads`` as an attribute of four classes, warns "more than
+# one target found".  An axis name is not a type: such words are shown as plain text.
+SHAPE_SYMBOL = re.compile(r"^(n_[a-z_]+|N|M|K)$")
+
+
+class ShapeSymbolsAreText(SphinxPostTransform):
+    """Unwrap ``py:class`` references to array-axis names before references are resolved."""
+
+    default_priority = 5  # before sphinx.transforms.post_transforms.ReferencesResolver (10)
+
+    def run(self, **kwargs) -> None:
+        from sphinx.addnodes import pending_xref
+
+        for node in list(self.document.findall(pending_xref)):
+            if (
+                node.get("refdomain") == "py"
+                and node.get("reftype") in ("class", "obj")
+                and SHAPE_SYMBOL.match(node.get("reftarget", ""))
+            ):
+                node.replace_self(node.children or [nodes.Text(node.astext())])
+
+
+def setup(app) -> None:
+    app.add_post_transform(ShapeSymbolsAreText)

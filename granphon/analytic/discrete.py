@@ -73,6 +73,8 @@ class LongWave(NamedTuple):
 class DiscreteFCC:
     """The paper's FCC crystal along x: closed-form dispersion of Sec. III.
 
+    Use :meth:`from_density` (``m_b = pi rho_b a^3 / 6``) or :meth:`from_crystal`.
+
     Parameters
     ----------
     diameter : float
@@ -83,8 +85,6 @@ class DiscreteFCC:
         Normal and sliding stiffness in N/m.
     g_b, g_t : float
         Rolling and twisting stiffness in N m/rad (0 in the frictional case).
-
-    Use :meth:`from_density` (``m_b = pi rho_b a^3 / 6``) or :meth:`from_crystal`.
     """
 
     diameter: float

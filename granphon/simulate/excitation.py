@@ -8,15 +8,15 @@ of one layer, along one axis of the propagation frame: ``"l"`` the propagation
 direction, ``"t1"`` and ``"t2"`` the first and second transverse axes
 (:attr:`LayeredSupercell.transverse`; ``y`` and ``z`` for propagation along ``x``):
 
-======  ===========  =====  ==========================================  ===========
-name    kind         axis   meaning                                     along x
-======  ===========  =====  ==========================================  ===========
-``L``   translation  l      velocity along the propagation direction    ``vx``
-``T``   translation  t1     velocity along the first transverse axis    ``vy``
-``T2``  translation  t2     velocity along the second transverse axis   ``vz``
-``R``   rotation     l      angular velocity about the propagation axis ``wx``
-``RT``  rotation     t2     angular velocity about the second transverse ``wz``
-======  ===========  =====  ==========================================  ===========
+======  ===========  =====  ============================================  ===========
+name    kind         axis   meaning                                       along x
+======  ===========  =====  ============================================  ===========
+``L``   translation  l      velocity along the propagation direction      ``vx``
+``T``   translation  t1     velocity along the first transverse axis      ``vy``
+``T2``  translation  t2     velocity along the second transverse axis     ``vz``
+``R``   rotation     l      angular velocity about the propagation axis   ``wx``
+``RT``  rotation     t2     angular velocity about the second transverse  ``wz``
+======  ===========  =====  ============================================  ===========
 
 API (small and stable):
 
