@@ -28,6 +28,9 @@ myst_heading_anchors = 3
 
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "show-inheritance": True}
+# numpy's ArrayLike is a long Union; show its name in signatures (every module that uses it
+# has ``from __future__ import annotations``, which this option needs).
+autodoc_type_aliases = {"ArrayLike": "ArrayLike"}
 napoleon_numpy_docstring = True
 napoleon_google_docstring = False
 # Types in the docstrings are prose ("ndarray (n_beads, 3)", "float, optional"): keep them as
@@ -37,7 +40,9 @@ nitpicky = False
 
 html_theme = "alabaster"
 html_title = "granphon"
-html_theme_options = {"page_width": "1100px", "sidebar_width": "230px"}
+html_theme_options = {"page_width": "1200px", "sidebar_width": "230px", "body_max_width": "none"}
+html_static_path = ["_static"]
+html_css_files = ["granphon.css"]
 
 # Array shapes in the docstrings' types name their axes (``ndarray (n_beads, 3)``,
 # ``array (n_layers, 6)``).  Sphinx's Python domain turns every word of a field type into a
@@ -63,5 +68,19 @@ class ShapeSymbolsAreText(SphinxPostTransform):
                 node.replace_self(node.children or [nodes.Text(node.astext())])
 
 
+# Sphinx 9 prints an alias inside a union as "TypeAliasForwardRef('ArrayLike') | None"
+# (sphinx-doc/sphinx#14003, open): print the alias's name.
+FORWARD_REF = re.compile(r"TypeAliasForwardRef\('([^']*)'\)")
+
+
+def alias_names(app, what, name, obj, options, signature, return_annotation):
+    """``autodoc-process-signature``: undo sphinx-doc/sphinx#14003 in signatures."""
+    if signature is None:
+        return None
+    unwrap = FORWARD_REF.sub
+    return unwrap(r"\1", signature), return_annotation and unwrap(r"\1", return_annotation)
+
+
 def setup(app) -> None:
     app.add_post_transform(ShapeSymbolsAreText)
+    app.connect("autodoc-process-signature", alias_names)
