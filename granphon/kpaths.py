@@ -11,7 +11,7 @@ the same lattice, and a memory estimate below :data:`MAX_BAND_BYTES`.
 from __future__ import annotations
 
 import re
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,7 +19,12 @@ from .errors import GranphonError, check_int
 from .packing import length_scale
 from .spacegroup import seekpath_points
 
-__all__ = ["band_path", "MAX_BAND_BYTES"]
+if TYPE_CHECKING:
+    from ase.cell import Cell
+
+    from .crystal import GranularCrystal
+
+__all__ = ["band_path", "scaled_cell", "MAX_BAND_BYTES"]
 
 #: The most memory (bytes) a band structure may take: k-points x branches x
 #: eigenvectors (complex), with the dynamical matrices and overlaps built on the way.
@@ -31,7 +36,9 @@ MAX_BAND_BYTES = 2**30
 _POINT_NAME = re.compile(r"[A-Z][a-z0-9]*")
 
 
-def _scaled_cell(crystal):
+def scaled_cell(crystal: GranularCrystal) -> Cell:
+    """The crystal's cell in units of the mean bead diameter, as an :class:`ase.cell.Cell`
+    (ASE's Bravais-lattice analysis and special points fail on cells in metres)."""
     from ase.cell import Cell
 
     return Cell(crystal.cell / length_scale(crystal.atoms))
@@ -241,7 +248,7 @@ def band_path(crystal: Any, path: Any = "auto", npoints: int = 200):
     _check_memory(crystal, npoints)
     if isinstance(path, str) and path.strip().lower() == "seekpath":
         path = seekpath_points(crystal)
-    cell = _scaled_cell(crystal)
+    cell = scaled_cell(crystal)
     if isinstance(path, str):
         bp = _string_path(cell, path, npoints)
     else:

@@ -55,9 +55,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .bands import _scaled_cell
 from .dynamics import as_kpoints
 from .errors import GranphonError, check_int, check_positive
+from .kpaths import scaled_cell
 
 if TYPE_CHECKING:
     from ase import Atoms
@@ -92,7 +92,7 @@ def special_points(crystal: GranularCrystal) -> dict[str, np.ndarray]:
     (as ``granphon bands --path``), fractional reciprocal coordinates; ``{"G": 0}``
     only for a cell ASE cannot classify."""
     try:
-        return dict(_scaled_cell(crystal).bandpath(npoints=2).special_points)
+        return dict(scaled_cell(crystal).bandpath(npoints=2).special_points)
     except Exception:  # noqa: BLE001 - ASE raises several types for odd cells
         return {"G": np.zeros(3)}
 

@@ -194,32 +194,16 @@ def test_slowness_plot_draws_three_acoustic_branches_with_units(fcc, kind):
         plot_slowness(s, kind="ray")
 
 
-def test_supercell_group_velocity_is_the_gradient_of_omega_and_costs_few_eigensolves(fcc):
+def test_supercell_group_velocity_is_the_gradient_of_omega(fcc):
     """A 32-bead supercell (the complex solver, 192 branches, folded bands): exact
-    velocities equal central differences of omega, and cost a few eigensolves (the
-    degenerate-set projection works in each set's subspace, never nb^4)."""
-    import time
-
+    velocities equal central differences of omega.  The cost (a few eigensolves, never
+    the former nb^4 projection) is measured by benchmarks/bench_velocity.py."""
     big = GranularCrystal(fcc.atoms.repeat((2, 4, 4)), fcc.contact)
     assert big.n_branches == 192
     k = np.random.default_rng(5).uniform(-1, 1, (2, 3)) * np.pi / A
     v = group_velocity(big, k)
     fd = fd_gradient(big, k, 1e-3)
     assert np.max(np.abs(v - fd)) / np.max(np.abs(v)) < 1e-6
-
-    def best(f):
-        times = []
-        for _ in range(3):
-            start = time.perf_counter()
-            f()
-            times.append(time.perf_counter() - start)
-        return min(times)
-
-    # measured: about 2.4 times one eigensolve with eigenvectors of the same matrices
-    # (4-5 times omega); the former nb^4 projection took over 1000 times omega.  The
-    # reference is an eigh, which a loaded machine slows down as much as the velocity.
-    matrices = big.dynamical_matrix(k)
-    assert best(lambda: group_velocity(big, k)) < 6 * best(lambda: np.linalg.eigh(matrices))
 
 
 # --- gear modes (issue 9): every branch leaving omega = 0, not only the translations ----
