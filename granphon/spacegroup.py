@@ -170,6 +170,28 @@ def symmetry(atoms: Atoms, tolerance: float = 1e-4) -> SymmetryReport:
     )
 
 
+def conventional_cell(atoms: Atoms, tolerance: float = 1e-4) -> np.ndarray:
+    """The conventional cell of a 3D packing in the user's own frame: rows (3, 3) in m.
+
+    spglib's transformation ``(a_s, b_s, c_s) = (a, b, c) P^-1`` (without its
+    standardising rotation), so Miller indices and directions ``[uvw]`` of the
+    conventional cell can be used on a packing in any orientation (e.g. the cube
+    axes of the paper's "layers" FCC).
+    """
+    import spglib
+
+    cell = spglib_cell(atoms)
+    ds = _call_spglib(
+        spglib.get_symmetry_dataset,
+        cell,
+        symprec=_tolerance("tolerance", tolerance),
+        what="find the conventional cell",
+        fix="try a larger tolerance",
+    )
+    P = np.asarray(ds.transformation_matrix, float)
+    return np.linalg.inv(P).T @ np.asarray(atoms.cell, float)
+
+
 def as_mesh(mesh: int | ArrayLike) -> tuple[int, int, int]:
     """A k-mesh ``(n1, n2, n3)`` (points along each reciprocal vector) from one integer
     or three, or a :class:`GranphonError`."""

@@ -1,0 +1,197 @@
+"""Rigid walls: planes the beads touch, contact partners that never move.
+
+A :class:`Wall` is a plane through ``point`` with unit ``normal`` pointing into the
+packing.  A bead of radius ``r_i`` whose centre lies at distance ``r_i`` from the
+plane (within the contact tolerance) touches it.  The bead-wall contact has the
+kinematics of a bead-bead contact whose partner is fixed (DESIGN.md): with ``n`` the
+unit vector from the bead to the wall (``n = -normal``) the contact point lies at
+``r_i n``, and
+
+* relative displacement ``delta = -u_i + r_i n x w_i`` (the partner terms vanish),
+* relative rotation ``theta = -w_i``,
+
+so the force and torque on the bead are those of :func:`granphon.contacts.contact_blocks`
+with only its on-site block ``H_ii``: the wall adds ``H_ii`` to the bead's on-site
+force constants and nothing off-site.  Rigid translations parallel to a frictional
+wall are therefore no zero modes any more, and rigid translations along free
+directions (a slab's in-plane directions without a wall) still are.
+
+The law of a wall contact is the wall's own ``contact`` when given, else the
+crystal's; for :class:`~granphon.contacts.HertzMindlin` the partner is a flat
+(``R* = r_i``), of the same material unless the law says otherwise
+(:meth:`~granphon.contacts.ContactLaw.wall_stiffness`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from ase import Atoms
+from numpy.typing import ArrayLike
+
+from .contacts import ContactLaw, contact_blocks
+from .errors import GranphonError
+
+__all__ = ["Wall", "WallContacts", "find_wall_contacts", "wall_blocks"]
+
+
+def _vector(name: str, value: ArrayLike) -> np.ndarray:
+    try:
+        v = np.asarray(value, float)
+    except (TypeError, ValueError):
+        v = np.zeros(0)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise GranphonError(f"wall {name} must be three finite numbers, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A rigid plane wall.
+
+    Parameters
+    ----------
+    point : array_like (3,)
+        A point of the plane (m).
+    normal : array_like (3,)
+        Normal pointing into the packing (any length, normalised here).
+    contact : ContactLaw, optional
+        The law of the bead-wall contacts; default: the crystal's law with a flat
+        partner of the same material.
+    substrate : optional
+        Reserved for an elastic substrate behind the wall (issue 14); ``None`` is rigid.
+    """
+
+    point: np.ndarray
+    normal: np.ndarray
+    contact: ContactLaw | None = None
+    substrate: object | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "point", _vector("point (m)", self.point))
+        n = _vector("normal", self.normal)
+        norm = float(np.linalg.norm(n))
+        if norm == 0:
+            raise GranphonError("wall normal must be a non-zero vector pointing into the packing")
+        object.__setattr__(self, "normal", n / norm)
+        if self.contact is not None and not isinstance(self.contact, ContactLaw):
+            raise GranphonError(
+                f"wall contact must be a granphon contact law (LinearContact or HertzMindlin), "
+                f"got {type(self.contact).__name__}"
+            )
+        if self.substrate is not None:
+            raise GranphonError(
+                "elastic substrates behind a wall are not supported yet: use substrate=None "
+                "(a rigid wall)"
+            )
+        for a in ("point", "normal"):
+            getattr(self, a).flags.writeable = False
+
+    def distance(self, positions: ArrayLike) -> np.ndarray:
+        """Signed distance (m) of points (n, 3) from the plane, positive on the packing side."""
+        return (np.asarray(positions, float) - self.point) @ self.normal
+
+
+@dataclass(frozen=True)
+class WallContacts:
+    """Bead-wall contacts (W of them).
+
+    Attributes
+    ----------
+    bead, wall : int arrays (W,)
+        Bead index and wall index of each contact.
+    normal : float array (W, 3)
+        Unit vector from the bead to the wall (``-wall.normal``).
+    r_i : float array (W,)
+        Bead radii (m).
+    k_n, k_s, g_b, g_t : float arrays (W,)
+        Stiffnesses (N/m, N m/rad).
+    """
+
+    bead: np.ndarray
+    wall: np.ndarray
+    normal: np.ndarray
+    r_i: np.ndarray
+    k_n: np.ndarray
+    k_s: np.ndarray
+    g_b: np.ndarray
+    g_t: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.bead)
+
+
+def _check_walls(walls: Sequence[Wall] | None) -> tuple[Wall, ...]:
+    if walls is None:
+        return ()
+    if isinstance(walls, Wall):
+        return (walls,)
+    walls = tuple(walls)
+    bad = [type(w).__name__ for w in walls if not isinstance(w, Wall)]
+    if bad:
+        raise GranphonError(f"walls must be granphon.Wall objects, got {', '.join(bad)}")
+    return walls
+
+
+def find_wall_contacts(
+    atoms: Atoms,
+    walls: Sequence[Wall] | None,
+    contact: ContactLaw,
+    tolerance: float = 1e-3,
+) -> WallContacts:
+    """The beads touching each wall (centre at distance ``r_i`` within ``tolerance``).
+
+    Raises
+    ------
+    GranphonError
+        A wall that touches no bead, or a bead that overlaps a wall (its centre closer
+        than ``r_i (1 - tolerance)``, or on the wrong side).
+    """
+    walls = _check_walls(walls)
+    pos = atoms.get_positions()
+    radius = np.asarray(atoms.arrays["diameter"], float) / 2
+    beads, owners, laws = [], [], []
+    for w, wall in enumerate(walls):  # a handful of walls: no per-bead loop
+        dist = wall.distance(pos)
+        gap = dist / radius - 1.0
+        over = gap < -tolerance
+        if np.any(over):
+            b = int(np.flatnonzero(over)[0])
+            raise GranphonError(
+                f"bead {b} overlaps wall {w}: its centre is {dist[b]:.6g} m from the plane but "
+                f"its radius is {radius[b]:.6g} m; move the wall (point) or the beads, or raise "
+                "the contact tolerance"
+            )
+        touching = np.flatnonzero(np.abs(gap) <= tolerance)
+        if not len(touching):
+            raise GranphonError(
+                f"wall {w} touches no bead (the nearest bead surface is {np.min(dist - radius):.6g}"
+                " m away): put its point at one bead radius from the bead centres of the "
+                "layer it supports"
+            )
+        beads.append(touching)
+        owners.append(np.full(len(touching), w))
+        laws.append(wall.contact or contact)
+    if not walls:
+        empty = np.zeros(0)
+        return WallContacts(np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3)), *(6 * [empty]))
+    bead = np.concatenate(beads)
+    wall = np.concatenate(owners)
+    normal = -np.stack([walls[w].normal for w in wall])
+    r_i = radius[bead]
+    stiff = [np.zeros(len(bead)) for _ in range(4)]
+    for w, law in enumerate(laws):
+        sel = wall == w
+        for out, value in zip(stiff, law.wall_stiffness(r_i[sel]), strict=True):
+            out[sel] = value
+    return WallContacts(bead, wall, normal, r_i, *stiff)
+
+
+def wall_blocks(wc: WallContacts) -> np.ndarray:
+    """On-site force-constant blocks (W, 6, 6) of the bead-wall contacts: the ``H_ii`` of
+    :func:`granphon.contacts.contact_blocks` (which does not depend on the partner's
+    radius)."""
+    H_ii, _ = contact_blocks(wc.normal, wc.r_i, wc.r_i, wc.k_n, wc.k_s, wc.g_b, wc.g_t)
+    return H_ii

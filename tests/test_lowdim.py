@@ -1,0 +1,185 @@
+"""Monolayers, chains and slabs; rigid walls (issue 10).
+
+Independent routes: closed forms derived in the docstrings from the contact energy,
+the same packing built as a 3D crystal with vacuum, the bulk crystal's bands.
+"""
+
+import numpy as np
+import pytest
+from ase import Atoms
+from conftest import PAPER_LAW, RHO, A
+
+import granphon as gp
+from granphon.lowdim import chain, monolayer, plane_heights, slab
+from granphon.walls import Wall
+
+KN, KS = PAPER_LAW.k_n, PAPER_LAW.k_s
+M = RHO * np.pi * A**3 / 6
+INERTIA = M * A**2 / 10
+
+
+@pytest.mark.parametrize("kind, z", [("triangular", 6), ("square", 4), ("honeycomb", 3)])
+def test_monolayer_geometry(kind, z):
+    atoms = monolayer(kind, A, RHO)
+    assert tuple(atoms.pbc) == (True, True, False)
+    crystal = gp.GranularCrystal(atoms, PAPER_LAW)
+    assert np.all(crystal.contacts.coordination(len(atoms)) == z)
+    np.testing.assert_allclose(np.linalg.norm(crystal.contacts.vector, axis=1), A)
+    assert np.allclose(crystal.contacts.shift[:, 2], 0)
+
+
+def test_chain_geometry():
+    crystal = gp.GranularCrystal(chain(A, RHO), PAPER_LAW)
+    assert np.all(crystal.contacts.coordination(1) == 2)
+
+
+@pytest.mark.parametrize(
+    "atoms, miller, n, spacing",
+    [
+        (gp.fcc(A, RHO), (0, 0, 1), 6, A / np.sqrt(2)),
+        (gp.fcc(A, RHO, orientation="cubic"), (0, 0, 1), 6, A / np.sqrt(2)),
+        (gp.fcc(A, RHO), (1, 1, 1), 5, A * np.sqrt(2 / 3)),
+        (gp.hcp(A, RHO), (0, 0, 1), 4, A * np.sqrt(2 / 3)),
+        (gp.bcc(A, RHO), (1, 1, 0), 3, A * np.sqrt(2 / 3)),
+    ],
+)
+def test_slab_has_n_planes_of_the_right_spacing(atoms, miller, n, spacing):
+    s = slab(atoms, miller, n)
+    z = plane_heights(s)
+    assert len(z) == n
+    np.testing.assert_allclose(np.diff(z), spacing, rtol=1e-9)
+    assert tuple(s.pbc) == (True, True, False)
+
+
+def test_slab_bad_miller():
+    with pytest.raises(gp.GranphonError, match="miller"):
+        slab(gp.fcc(A, RHO), (0, 0, 0), 5)
+    with pytest.raises(gp.GranphonError, match="miller"):
+        slab(gp.fcc(A, RHO), (0.5, 0, 1), 5)
+    with pytest.raises(gp.GranphonError, match="n_layers"):
+        slab(gp.fcc(A, RHO), (0, 0, 1), 1)
+
+
+# --- closed forms ---------------------------------------------------------------------
+def test_single_bead_on_a_rigid_flat():
+    """One bead (periodic cell far larger than the bead, so no bead-bead contact) on a
+    frictional flat: energy 1/2 k_n u_z^2 + 1/2 k_s (u_x - r w_y)^2 + 1/2 k_s (u_y +
+    r w_x)^2 + 1/2 g_t w_z^2 + 1/2 g_b (w_x^2 + w_y^2).  Without g: vertical
+    sqrt(k_n/m); each horizontal-rotational pair 0 and sqrt(k_s (1/m + r^2/I)) =
+    sqrt(3.5 k_s/m); spin 0."""
+    atoms = Atoms("X", positions=[[0, 0, 0]], cell=np.diag([3 * A, 3 * A, 3 * A]))
+    atoms.pbc = (True, True, False)
+    atoms = gp.make_packing(atoms, diameter=A, density=RHO)
+    wall = Wall(point=(0, 0, -A / 2), normal=(0, 0, 1))
+    crystal = gp.GranularCrystal(atoms, PAPER_LAW, walls=[wall])
+    omega = np.sort(crystal.omega(np.zeros(3)))
+    r = A / 2
+    expected = np.sort([0, 0, 0, np.sqrt(KN / M), *2 * [np.sqrt(KS * (1 / M + r**2 / INERTIA))]])
+    np.testing.assert_allclose(omega, expected, atol=1e-6 * expected.max())
+    np.testing.assert_allclose(expected[-1], np.sqrt(3.5 * KS / M))
+
+
+def test_rolling_resistance_lifts_the_rolling_zero():
+    g_b, g_t = 0.1 * KN * A**2, 0.05 * KS * A**2
+    atoms = Atoms("X", positions=[[0, 0, 0]], cell=np.diag([3 * A, 3 * A, 3 * A]))
+    atoms.pbc = (True, True, False)
+    atoms = gp.make_packing(atoms, diameter=A, density=RHO)
+    law = gp.LinearContact(KN, KS, g_b, g_t)
+    crystal = gp.GranularCrystal(atoms, law, walls=[Wall((0, 0, -A / 2), (0, 0, 1))])
+    r = A / 2
+    K = np.array([[KS, -KS * r], [-KS * r, KS * r**2 + g_b]])
+    Minv = np.diag([1 / M, 1 / INERTIA])
+    pair = np.sqrt(np.sort(np.linalg.eigvals(Minv @ K).real))
+    expected = np.sort([np.sqrt(KN / M), np.sqrt(g_t / INERTIA), *pair, *pair])
+    np.testing.assert_allclose(np.sort(crystal.omega(np.zeros(3))), expected, rtol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "builder, rotations",
+    [
+        # uniform rotation w: delta_e = 2 r n_e x w, energy 1/2 sum_e 4 r^2 k_s |n_e x w|^2
+        (lambda: monolayer("triangular", A, RHO), [15, 15, 30]),  # sum sin^2 = 3/2, 3/2, 3
+        (lambda: monolayer("square", A, RHO), [10, 10, 20]),  # 1, 1, 2
+        (lambda: chain(A, RHO), [0, 10, 10]),  # 0, 1, 1
+    ],
+)
+def test_free_layer_and_chain_rotations_at_gamma(builder, rotations):
+    """omega^2 = 4 r^2 k_s S / I = 10 k_s S / m with S = sum_e |n_e x w_hat|^2 over the
+    undirected contacts of a cell."""
+    crystal = gp.GranularCrystal(builder(), PAPER_LAW)
+    omega = np.sort(crystal.omega(np.zeros(3)))
+    expected = np.sort([0, 0, 0, *np.sqrt(np.array(rotations) * KS / M)])
+    np.testing.assert_allclose(omega, expected, atol=1e-6 * expected.max())
+
+
+def test_interbead_coupling_shifts_horizontal_not_vertical_resonance():
+    """Monolayer on a flat: at Gamma the vertical resonance stays sqrt(k_n^w/m) whatever
+    the bead-bead stiffness (uniform u_z deforms no bead-bead contact), while the
+    horizontal-rotational ones move."""
+    atoms = monolayer("triangular", A, RHO)
+    wall = Wall((0, 0, -A / 2), (0, 0, 1), contact=gp.LinearContact(KN, KS))
+    soft = gp.GranularCrystal(atoms, gp.LinearContact(0.01 * KN, 0.01 * KS), walls=[wall])
+    stiff = gp.GranularCrystal(atoms, gp.LinearContact(KN, KS), walls=[wall])
+    w_soft, w_stiff = (np.sort(c.omega(np.zeros(3))) for c in (soft, stiff))
+    vertical = np.sqrt(KN / M)
+    assert np.min(np.abs(w_soft - vertical)) < 1e-9 * vertical
+    assert np.min(np.abs(w_stiff - vertical)) < 1e-9 * vertical
+    assert not np.allclose(w_soft, w_stiff)
+
+
+# --- independent constructions ----------------------------------------------------------
+def test_monolayer_equals_3d_crystal_with_vacuum_at_in_plane_k():
+    layer = monolayer("triangular", A, RHO)
+    vacuum = layer.copy()
+    vacuum.set_cell(np.asarray(layer.cell) * [[1], [1], [3]], scale_atoms=False)
+    vacuum.pbc = True
+    rng = np.random.default_rng(3)
+    k = np.c_[rng.uniform(-1500, 1500, (5, 2)), np.zeros(5)]
+    a = gp.GranularCrystal(layer, PAPER_LAW).omega(k)
+    b = gp.GranularCrystal(vacuum, PAPER_LAW).omega(k)
+    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-9 * a.max())
+
+
+def test_wave_vector_out_of_the_periodic_plane_is_refused():
+    crystal = gp.GranularCrystal(monolayer("square", A, RHO), PAPER_LAW)
+    with pytest.raises(gp.GranphonError, match="periodic"):
+        crystal.omega([0.0, 0.0, 100.0])
+    chain_crystal = gp.GranularCrystal(chain(A, RHO), PAPER_LAW)
+    with pytest.raises(gp.GranphonError, match="periodic"):
+        chain_crystal.omega([100.0, 100.0, 0.0])
+
+
+def test_wall_onsite_block_equals_bead_bead_block_with_fixed_partner():
+    """A bead on a wall vs the same bead touching a twin that is held fixed: the twin's
+    block H_ii of the bead-bead contact (from contact_blocks, partner radius r) equals
+    the wall's block when the twin's motion is dropped."""
+    from granphon.contacts import contact_blocks
+    from granphon.walls import WallContacts, wall_blocks
+
+    n = np.array([[0.0, 0.0, -1.0]])
+    r = np.array([A / 2])
+    k = [np.array([v]) for v in (KN, KS, 1e-4, 2e-4)]
+    H_ii, _ = contact_blocks(n, r, r, *k)
+    wc = WallContacts(np.array([0]), np.array([0]), n, r, *k)
+    np.testing.assert_allclose(wall_blocks(wc), H_ii)
+
+
+def test_rigid_translations_parallel_to_a_wall_are_no_zero_modes():
+    s = slab(gp.fcc(A, RHO), (0, 0, 1), 4)
+    free = gp.GranularCrystal(s, PAPER_LAW)
+    bottom = Wall((0, 0, -A / 2), (0, 0, 1))
+    held = gp.GranularCrystal(s, PAPER_LAW, walls=[bottom])
+    w_free = np.sort(free.omega(np.zeros(3)))
+    w_held = np.sort(held.omega(np.zeros(3)))
+    assert np.sum(w_free < 1e-6 * w_free.max()) == 3
+    assert np.sum(w_held < 1e-6 * w_held.max()) == 0
+
+
+def test_bad_walls():
+    atoms = monolayer("square", A, RHO)
+    with pytest.raises(gp.GranphonError, match="touches no bead"):
+        gp.GranularCrystal(atoms, PAPER_LAW, walls=[Wall((0, 0, -A), (0, 0, 1))])
+    with pytest.raises(gp.GranphonError, match="overlaps wall"):
+        gp.GranularCrystal(atoms, PAPER_LAW, walls=[Wall((0, 0, -A / 4), (0, 0, 1))])
+    with pytest.raises(gp.GranphonError, match="normal"):
+        Wall((0, 0, 0), (0, 0, 0))
