@@ -61,6 +61,13 @@ class ContactLaw:
         """
         raise NotImplementedError
 
+    def wall_stiffness(self, r_i: ArrayLike) -> tuple[np.ndarray, ...]:
+        """Stiffnesses of contacts between beads of radii ``r_i`` (m) and a flat wall
+        (:mod:`granphon.walls`), same return as :meth:`stiffness`.  Default: the law's
+        stiffness with a partner of the same radius (right for laws that do not depend
+        on the radii, such as :class:`LinearContact`)."""
+        return self.stiffness(r_i, r_i)
+
 
 @dataclass(frozen=True)
 class LinearContact(ContactLaw):

@@ -13,6 +13,7 @@ crystal.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING
 
@@ -20,9 +21,16 @@ import numpy as np
 from ase import Atoms
 from numpy.typing import ArrayLike
 
-from .build import bead_inertia, bead_mass, length_scale, validate_packing
 from .contacts import ContactLaw, contact_blocks, cross_matrix
 from .errors import GranphonError, ReadOnlyError
+from .packing import (
+    bead_inertia,
+    bead_mass,
+    length_scale,
+    periodic_reciprocal,
+    validate_packing,
+)
+from .walls import Wall, find_wall_contacts, wall_blocks
 
 if TYPE_CHECKING:
     from phonopy import Phonopy
@@ -120,12 +128,23 @@ def _positive_shifts(shift: ArrayLike) -> np.ndarray:
     return nonzero.any(axis=1) & (lead > 0)
 
 
-def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) -> Contacts:
+def find_contacts(
+    atoms: Atoms,
+    contact: ContactLaw,
+    tolerance: float = 1e-3,
+    held: ArrayLike | None = None,
+) -> Contacts:
     """Detect the contacts of a packing with ASE's neighbour list.
 
     Two beads touch when their centre distance is ``(d_i + d_j) / 2`` within
-    ``tolerance`` (relative).  The search runs on positions scaled by the mean bead
+    ``tolerance`` (relative).  Images are searched only along the periodic cell
+    vectors (``atoms.pbc``).  The search runs on positions scaled by the mean bead
     diameter (ASE's binning assumes lengths of order one).
+
+    Parameters
+    ----------
+    held : array of int, optional
+        Beads held by something else (a wall), which may touch no other bead.
 
     Raises
     ------
@@ -143,7 +162,7 @@ def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) ->
         numbers=np.zeros(len(atoms), int),
         positions=atoms.get_positions() / scale,
         cell=np.asarray(atoms.cell) / scale,
-        pbc=True,
+        pbc=atoms.pbc,
     )
     cutoffs = radius / scale * (1.0 + tolerance)
     i, j, dist, S = neighbor_list("ijdS", scaled, cutoffs, self_interaction=False)
@@ -159,6 +178,8 @@ def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) ->
             "the diameters, or raise the contact tolerance"
         )
     lonely = np.setdiff1d(np.arange(len(atoms)), i)
+    if held is not None:
+        lonely = np.setdiff1d(lonely, held)
     if len(lonely):
         raise GranphonError(
             f"bead(s) {lonely.tolist()} touch no other bead (no centre distance equals the sum "
@@ -199,6 +220,9 @@ class GranularCrystal:
         :class:`~granphon.LinearContact` or :class:`~granphon.HertzMindlin`.
     tolerance : float
         Relative tolerance of contact detection (default 1e-3).
+    walls : sequence of Wall, optional
+        Rigid planes touching beads (:mod:`granphon.walls`): each bead-wall contact
+        adds its block to the bead's on-site force constants.
 
     Attributes
     ----------
@@ -217,23 +241,34 @@ class GranularCrystal:
         Force-constant block of each directed contact ``i -> j``, read-only.
     """
 
-    def __init__(self, atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3):
+    def __init__(
+        self,
+        atoms: Atoms,
+        contact: ContactLaw,
+        tolerance: float = 1e-3,
+        walls: Sequence[Wall] | None = None,
+    ):
         if not isinstance(contact, ContactLaw):
             raise GranphonError(
                 f"contact must be a granphon contact law (LinearContact or HertzMindlin), got "
                 f"{type(contact).__name__}"
             )
         own = atoms.copy()
-        contacts = find_contacts(own, contact, tolerance)
+        validate_packing(own)
+        on_walls = find_wall_contacts(own, walls, contact, tolerance)
+        contacts = find_contacts(own, contact, tolerance, held=on_walls.bead)
         c = contacts
         H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.k_n, c.k_s, c.g_b, c.g_t)
         onsite = np.zeros((len(own), 6, 6))
         np.add.at(onsite, c.i, H_ii)
+        np.add.at(onsite, on_walls.bead, wall_blocks(on_walls))
         init = object.__setattr__
         init(self, "_atoms", own)
         init(self, "contact", contact)
         init(self, "tolerance", tolerance)
         init(self, "contacts", contacts)
+        init(self, "walls", tuple(walls) if walls is not None else ())
+        init(self, "wall_contacts", on_walls)
         init(self, "mass", _read_only(bead_mass(own)))
         init(self, "inertia", _read_only(bead_inertia(own)))
         init(self, "onsite", _read_only(onsite))
@@ -280,14 +315,53 @@ class GranularCrystal:
         return np.array(self._atoms.cell)
 
     @property
+    def pbc(self) -> np.ndarray:
+        """Which cell vectors are periodic, bool (3,)."""
+        return np.array(self._atoms.pbc, bool)
+
+    @property
+    def dimension(self) -> int:
+        """Number of periodic directions: 3 crystal, 2 monolayer/slab, 1 chain, 0 cluster."""
+        return int(self.pbc.sum())
+
+    @property
     def reciprocal_cell(self) -> np.ndarray:
-        """Reciprocal vectors as rows including 2 pi (rad/m), shape (3, 3)."""
-        return 2 * np.pi * np.asarray(self._atoms.cell.reciprocal())
+        """Reciprocal vectors as rows including 2 pi (rad/m), shape (3, 3); rows of
+        non-periodic directions are zero (:func:`granphon.packing.periodic_reciprocal`)."""
+        return periodic_reciprocal(self._atoms)
 
     @property
     def volume(self) -> float:
-        """Cell volume in m^3."""
+        """Cell volume in m^3 (3D-periodic crystals; a monolayer or a chain has no
+        volume: see :attr:`dimension`)."""
+        if self.dimension != 3:
+            raise GranphonError(
+                f"a {self.dimension}D-periodic packing has no cell volume: volume-based "
+                "quantities (constitutive tensors, continuum models) need a 3D crystal"
+            )
         return float(abs(self._atoms.cell.volume))
+
+    def check_wave_vectors(self, k: np.ndarray) -> np.ndarray:
+        """``k`` (..., 3) rad/m unchanged, or a :class:`GranphonError` if a wave vector has
+        a component the periodicity cannot see (normal to a monolayer's plane, across a
+        chain, any non-zero k of a cluster)."""
+        if self.dimension == 3:
+            return k
+        b = self.reciprocal_cell[self.pbc]
+        inplane = k @ np.linalg.pinv(b) @ b if len(b) else np.zeros_like(k)
+        off = np.linalg.norm(k - inplane, axis=-1)
+        scale = np.linalg.norm(k, axis=-1) + 1e-12 * np.abs(self.reciprocal_cell).max(initial=1.0)
+        if np.any(off > 1e-9 * scale):
+            where = (
+                "k = 0 only (a cluster)" if not len(b) else "the span of the periodic directions"
+            )
+            raise GranphonError(
+                f"wave vector(s) out of the periodic directions of this "
+                f"{self.dimension}D-periodic packing (largest out-of-plane component "
+                f"{off.max():.4g} rad/m): k must lie in {where}; drop the component along the "
+                "non-periodic axes"
+            )
+        return k
 
     @property
     def mass_vector(self) -> np.ndarray:

@@ -132,6 +132,7 @@ class DynamicalMatrix:
         n = crystal.n_beads
         s = 1.0 / np.sqrt(crystal.mass_vector.reshape(n, 6))
         self.n_beads = n
+        self.check_wave_vectors = crystal.check_wave_vectors
         self.onsite = crystal.onsite * s[:, :, None] * s[:, None, :]
         blocks = crystal.offsite * s[c.i][:, :, None] * s[c.j][:, None, :]
         # each contact once ("forward" half of the directed list): the block at (i, j) is
@@ -182,7 +183,7 @@ class DynamicalMatrix:
 
             def rotate(flat):  # Re(V^H M V) for rows of flattened (size, size) matrices
                 M = flat.reshape(-1, size, size)
-                return (V.conj().T @ M @ V).reshape(len(M), -1)
+                return (V.conj().T @ M @ V).reshape(len(M), size * size)
 
             real = rotate(self._real)
             sin = rotate(1j * self._imag)
@@ -254,7 +255,7 @@ class DynamicalMatrix:
 
     def _batched(self, k: ArrayLike, order: int, form: str) -> np.ndarray:
         real = self._real_solver(form)
-        k = as_kpoints(k)
+        k = self.check_wave_vectors(as_kpoints(k))
         flat = k.reshape(-1, 3)
         tail = (3,) * order + (self.size, self.size)
         out = np.empty((len(flat),) + tail, float if real else complex)
@@ -327,7 +328,7 @@ class DynamicalMatrix:
         Round-off negatives of ``omega^2`` (at most ``NEGATIVE_TOLERANCE`` of the largest
         diagonal element) are clipped to zero; larger ones raise :class:`GranphonError`.
         """
-        k = as_kpoints(k)
+        k = self.check_wave_vectors(as_kpoints(k))
         flat = k.reshape(-1, 3)
         out = np.empty((len(flat), self.size))
         step = self._chunk()
@@ -362,7 +363,7 @@ class DynamicalMatrix:
             Mass-weighted eigenvectors as columns.
         """
         real = self._real_solver(form)
-        k = as_kpoints(k)
+        k = self.check_wave_vectors(as_kpoints(k))
         flat = k.reshape(-1, 3)
         nb = self.size
         w2, vec = np.linalg.eigh(self._build(flat, real=self.real_form))
@@ -386,7 +387,7 @@ class DynamicalMatrix:
         -------
         Modes
         """
-        k = as_kpoints(k)
+        k = self.check_wave_vectors(as_kpoints(k))
         d = None if direction is None else as_kpoints(direction, "direction")
         omega, vec = self.eigh(k.reshape(-1, 3))
         trans, long_, axial, labels = classify(vec, mode_directions(k, d))

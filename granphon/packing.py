@@ -1,6 +1,8 @@
 """What a packing is: an :class:`ase.Atoms` with per-bead diameter and density.
 
-A packing has positions and cell in metres, ``pbc=True`` and two per-bead arrays:
+A packing has positions and cell in metres, ``pbc`` flags saying which cell vectors
+are periodic (all three for a crystal; ``(True, True, False)`` for a monolayer or a
+slab, ``(True, False, False)`` for a chain, none for a cluster) and two per-bead arrays:
 ``diameter`` (m) and ``density`` (kg/m^3).  ASE's own ``masses`` (amu) are not
 used for the dynamics: each bead's mass ``m = pi rho d^3 / 6`` and moment of
 inertia ``I = m d^2 / 10`` come from its own diameter and density (paper, Sec. II).
@@ -18,7 +20,14 @@ from numpy.typing import ArrayLike
 
 from .errors import GranphonError
 
-__all__ = ["make_packing", "validate_packing", "bead_mass", "bead_inertia", "length_scale"]
+__all__ = [
+    "make_packing",
+    "validate_packing",
+    "bead_mass",
+    "bead_inertia",
+    "length_scale",
+    "periodic_reciprocal",
+]
 
 
 def make_packing(
@@ -55,14 +64,15 @@ def validate_packing(atoms: Atoms) -> None:
         raise GranphonError(f"expected an ase.Atoms packing, got {type(atoms).__name__}")
     if len(atoms) == 0:
         raise GranphonError("the packing has no beads: add at least one atom")
-    if not np.all(atoms.pbc):
+    periodic = np.asarray(atoms.cell)[atoms.pbc]
+    if not np.all(np.isfinite(np.asarray(atoms.cell))):
+        raise GranphonError("the cell vectors must be finite numbers (m)")
+    if len(periodic) and np.linalg.matrix_rank(periodic, tol=1e-12 * np.abs(periodic).max()) < len(
+        periodic
+    ):
         raise GranphonError(
-            "the packing must be periodic in all three directions: set atoms.pbc = True "
-            "and give a full 3x3 cell"
-        )
-    if abs(atoms.cell.volume) <= 0 or not np.isfinite(atoms.cell.volume):
-        raise GranphonError(
-            "the cell is degenerate (zero volume): give three independent cell vectors in metres"
+            "the periodic cell vectors are degenerate (not independent): give independent "
+            "cell vectors in metres for every direction with pbc=True"
         )
     for name in ("diameter", "density"):
         if name not in atoms.arrays:
@@ -95,3 +105,19 @@ def bead_inertia(atoms: Atoms) -> np.ndarray:
 def length_scale(atoms: Atoms) -> float:
     """The length (m) by which geometry is scaled internally: the mean bead diameter."""
     return float(np.mean(atoms.arrays["diameter"]))
+
+
+def periodic_reciprocal(atoms: Atoms) -> np.ndarray:
+    """Reciprocal vectors of the periodic directions, including 2 pi (rad/m): rows
+    (3, 3), zero for the non-periodic cell vectors.
+
+    They lie in the span of the periodic cell vectors (``b_i . a_j = 2 pi delta_ij``
+    for periodic ``i, j``), whatever the non-periodic vectors are: wave vectors of a
+    monolayer lie in its plane, of a chain along it.
+    """
+    cell = np.asarray(atoms.cell, float)
+    pbc = np.asarray(atoms.pbc, bool)
+    out = np.zeros((3, 3))
+    if pbc.any():
+        out[pbc] = 2 * np.pi * np.linalg.pinv(cell[pbc]).T
+    return out

@@ -176,7 +176,7 @@ def find_wall_contacts(
         laws.append(wall.contact or contact)
     if not walls:
         empty = np.zeros(0)
-        return WallContacts(np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3)), *(6 * [empty]))
+        return WallContacts(np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3)), *(5 * [empty]))
     bead = np.concatenate(beads)
     wall = np.concatenate(owners)
     normal = -np.stack([walls[w].normal for w in wall])

@@ -87,8 +87,13 @@ def test_missing_per_bead_arrays_raise(paper_contact):
         gp.GranularCrystal(atoms, paper_contact)
 
 
-def test_non_periodic_cell_raises(paper_contact):
+def test_partly_periodic_cell_is_a_layer(paper_contact):
+    """pbc = (T, T, F) makes a simple-cubic cell a square monolayer: 4 contacts per bead
+    (it used to be refused; issue 10), and k along z is refused."""
     atoms = gp.sc(A, RHO)
     atoms.pbc = [True, True, False]
+    crystal = gp.GranularCrystal(atoms, paper_contact)
+    assert crystal.dimension == 2
+    assert crystal.contacts.coordination(1).tolist() == [4]
     with pytest.raises(gp.GranphonError, match="periodic"):
-        gp.GranularCrystal(atoms, paper_contact)
+        crystal.omega([0, 0, 10.0])
