@@ -17,6 +17,7 @@ from .errors import GranphonError
 from .packing import make_packing
 from .paper import paper_crystal, paper_glass
 from .spacegroup import symmetry
+from .walls import Wall
 
 __version__ = "0.1.0"
 
@@ -25,6 +26,7 @@ __all__ = [
     "GranphonError",
     "HertzMindlin",
     "LinearContact",
+    "Wall",
     "bcc",
     "fcc",
     "hcp",

@@ -1,4 +1,5 @@
-"""The built-in bead packings (FCC, HCP, BCC, SC) as :class:`ase.Atoms`.
+"""The built-in bead packings (FCC, HCP, BCC, SC) as :class:`ase.Atoms`; monolayers,
+chains and slabs are homed in :mod:`granphon.lowdim` and re-exported here.
 
 Each builder returns a packing (:mod:`granphon.packing`): positions and cell in
 metres, ``pbc=True``, per-bead ``diameter`` (m) and ``density`` (kg/m^3).
@@ -18,7 +19,16 @@ from numpy.typing import ArrayLike
 
 from .errors import GranphonError
 from .errors import check_positive as _check_positive
-from .packing import bead_inertia, bead_mass, length_scale, make_packing, validate_packing
+from .lowdim import MONOLAYERS, chain, monolayer, slab
+from .packing import (
+    DEFAULT_DENSITY,
+    DEFAULT_DIAMETER,
+    bead_inertia,
+    bead_mass,
+    length_scale,
+    make_packing,
+    validate_packing,
+)
 from .spacegroup import SymmetryReport, symmetry
 from .spacegroup import species as _species  # noqa: F401 - old private name, kept for users
 
@@ -36,11 +46,11 @@ __all__ = [
     "SymmetryReport",
     "LATTICES",
     "lattice",
+    "MONOLAYERS",
+    "monolayer",
+    "chain",
+    "slab",
 ]
-
-#: Glass beads of the paper's numerical section: diameter 2 mm, density 2000 kg/m^3.
-DEFAULT_DIAMETER = 2.0e-3
-DEFAULT_DENSITY = 2000.0
 
 
 def _packing(

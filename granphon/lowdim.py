@@ -24,9 +24,8 @@ import numpy as np
 from ase import Atoms
 from numpy.typing import ArrayLike
 
-from .build import DEFAULT_DENSITY, DEFAULT_DIAMETER
 from .errors import GranphonError, check_int, check_positive
-from .packing import make_packing
+from .packing import DEFAULT_DENSITY, DEFAULT_DIAMETER, make_packing
 
 __all__ = ["MONOLAYERS", "monolayer", "chain", "slab", "plane_heights"]
 

@@ -70,11 +70,19 @@ class ZeroModeReport:
     causes: tuple[str, ...]
     n_components: int = 1
     span: int = 3
+    dimension: int = 3
+    anchored: bool = False
+
+    @property
+    def connected(self) -> bool:
+        """The contact network is one part spanning every periodic direction, or every
+        part is held by a wall."""
+        return self.anchored or (self.n_components == 1 and self.span == self.dimension)
 
     @property
     def ok(self) -> bool:
-        """True when there is no mechanism: no zero branch and a spanning network."""
-        return self.n_zero == 0 and self.n_components == 1 and self.span == 3
+        """True when there is no mechanism: no zero branch and a connected network."""
+        return self.n_zero == 0 and self.connected
 
     @property
     def rotational(self) -> float:
@@ -93,8 +101,8 @@ class ZeroModeReport:
         if not self.n_zero:
             return (
                 f"the contact network has {self.n_components} separate part(s) spanning "
-                f"{self.span} of 3 periodic directions: parts of the packing do not touch "
-                "(layers or chains), so waves with k normal to them have zero frequency "
+                f"{self.span} of {self.dimension} periodic directions: parts of the packing do "
+                "not touch (layers or chains), so waves with k normal to them have zero frequency "
                 "(rigid motion of each part). Check the cell, the diameters and the contact "
                 "tolerance."
             )
@@ -127,10 +135,10 @@ def _generic_k(crystal: GranularCrystal, n_samples: int) -> np.ndarray:
 def _causes(crystal: GranularCrystal, bead_weight, dof_weight, n_parts, span) -> tuple[str, ...]:
     c = crystal.contacts
     out = []
-    if n_parts > 1 or span < 3:
+    if n_parts > 1 or span < crystal.dimension:
         out.append(
-            f"the contact network has {n_parts} separate part(s) and connects only {span} of 3 "
-            "periodic directions (layers or chains that do not touch)"
+            f"the contact network has {n_parts} separate part(s) and connects only {span} of "
+            f"{crystal.dimension} periodic directions (layers or chains that do not touch)"
         )
     rot = dof_weight[3:].sum()
     free_rot = (c.k_s == 0) & (c.g_b == 0)
@@ -167,6 +175,7 @@ def zero_mode_report(
         Relative frequency (against the largest at the same k) that counts as zero.
     """
     n_parts, span = network_span(crystal)
+    extra = dict(dimension=crystal.dimension, anchored=_anchored(crystal))
     k = _generic_k(crystal, n_samples)
     modes = crystal.modes(k)
     omega = modes.omega
@@ -175,12 +184,31 @@ def zero_mode_report(
     n_zero = int(counts.min())
     n = crystal.n_beads
     if n_zero == 0:
-        return ZeroModeReport(0, k, np.zeros(n), np.zeros(6), (), n_parts, span)
+        return ZeroModeReport(0, k, np.zeros(n), np.zeros(6), (), n_parts, span, **extra)
     p = np.einsum("sdm,sm->d", np.abs(modes.eigenvectors) ** 2, zero).reshape(n, 6)
     p = p / p.sum()
     bead_weight, dof_weight = p.sum(axis=1), p.sum(axis=0)
     causes = _causes(crystal, bead_weight, dof_weight, n_parts, span)
-    return ZeroModeReport(n_zero, k, bead_weight, dof_weight, causes, n_parts, span)
+    return ZeroModeReport(n_zero, k, bead_weight, dof_weight, causes, n_parts, span, **extra)
+
+
+def _components(crystal: GranularCrystal) -> np.ndarray:
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    c = crystal.contacts
+    n = crystal.n_beads
+    adjacency = csr_matrix((np.ones(len(c.i)), (c.i, c.j)), shape=(n, n))
+    return connected_components(adjacency, directed=False)[1]
+
+
+def _anchored(crystal: GranularCrystal) -> bool:
+    """Every part of the contact network touches a wall."""
+    held = crystal.wall_contacts.bead
+    if not len(held):
+        return False
+    label = _components(crystal)
+    return bool(np.all(np.isin(label, label[held])))
 
 
 def network_span(crystal: GranularCrystal) -> tuple[int, int]:
@@ -198,14 +226,12 @@ def network_span(crystal: GranularCrystal) -> tuple[int, int]:
     n_components, span : int
     """
     from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import connected_components
     from scipy.sparse.linalg import lsqr
 
     c = crystal.contacts
     n = crystal.n_beads
     one = np.ones(len(c.i))
-    adjacency = csr_matrix((one, (c.i, c.j)), shape=(n, n))
-    n_parts, _ = connected_components(adjacency, directed=False)
+    n_parts = int(_components(crystal).max(initial=-1)) + 1
     rows = np.arange(len(c.i))
     incidence = csr_matrix(
         (np.concatenate([one, -one]), (np.concatenate([rows, rows]), np.concatenate([c.j, c.i]))),

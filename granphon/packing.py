@@ -20,6 +20,10 @@ from numpy.typing import ArrayLike
 
 from .errors import GranphonError
 
+#: Glass beads of the paper's numerical section: diameter 2 mm, density 2000 kg/m^3.
+DEFAULT_DIAMETER = 2.0e-3
+DEFAULT_DENSITY = 2000.0
+
 __all__ = [
     "make_packing",
     "validate_packing",
