@@ -112,6 +112,16 @@ class LinearContact(ContactLaw):
         return LinearContact(self.k_n, self.k_s, g_b, g_t)
 
 
+def _poisson(value: float) -> float:
+    try:
+        nu = float(value)
+    except (TypeError, ValueError):
+        nu = float("nan")
+    if not np.isfinite(nu) or not (-1.0 < nu < 0.5):
+        raise GranphonError(f"poisson must lie in (-1, 0.5) for an elastic solid, got {value!r}")
+    return nu
+
+
 @dataclass(frozen=True)
 class HertzMindlin(ContactLaw):
     """Hertz-Mindlin contact linearised around a static normal force.
@@ -136,6 +146,16 @@ class HertzMindlin(ContactLaw):
         Static normal contact force ``F0`` in N.
     g_b, g_t : float
         Rolling and twisting stiffness in N m/rad (not given by Hertz-Mindlin).
+    partner_young, partner_poisson : float, optional
+        The other body's material when it differs (a bead of another material, or a
+        substrate under a wall): then ``1/E* = (1 - nu_1^2)/E_1 + (1 - nu_2^2)/E_2``
+        and, for Mindlin's no-slip shear stiffness ``k_s = 8 G* a`` (``k_n = 2 E* a``,
+        ``a`` the contact radius), ``1/G* = (2 - nu_1)/G_1 + (2 - nu_2)/G_2`` with
+        ``G = E / (2 (1 + nu))``; so ``k_s / k_n = 4 G* / E*``, which is
+        ``2 (1 - nu)/(2 - nu)`` for one material.
+
+    For a wall (:mod:`granphon.walls`) the partner is a flat, ``R* = r_i``
+    (:meth:`wall_stiffness`).
     """
 
     young: float
@@ -143,33 +163,53 @@ class HertzMindlin(ContactLaw):
     normal_force: float
     g_b: float = 0.0
     g_t: float = 0.0
+    partner_young: float | None = None
+    partner_poisson: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "young", check_positive("young (Pa)", self.young))
-        try:
-            nu = float(self.poisson)
-        except (TypeError, ValueError):
-            nu = float("nan")
-        if not np.isfinite(nu) or not (-1.0 < nu < 0.5):
-            raise GranphonError(
-                f"poisson must lie in (-1, 0.5) for an elastic solid, got {self.poisson!r}"
-            )
-        object.__setattr__(self, "poisson", nu)
+        object.__setattr__(self, "poisson", _poisson(self.poisson))
         object.__setattr__(
             self, "normal_force", check_positive("normal_force (N)", self.normal_force)
         )
         object.__setattr__(self, "g_b", check_nonnegative("g_b", self.g_b))
         object.__setattr__(self, "g_t", check_nonnegative("g_t", self.g_t))
+        if (self.partner_young is None) != (self.partner_poisson is None):
+            raise GranphonError(
+                "give both partner_young (Pa) and partner_poisson for a contact of two "
+                "materials, or neither for one material"
+            )
+        if self.partner_young is not None:
+            young = check_positive("partner_young (Pa)", self.partner_young)
+            object.__setattr__(self, "partner_young", young)
+            object.__setattr__(self, "partner_poisson", _poisson(self.partner_poisson))
+
+    def _materials(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        one = (self.young, self.poisson)
+        two = one if self.partner_young is None else (self.partner_young, self.partner_poisson)
+        return one, two
 
     @property
     def effective_modulus(self) -> float:
-        """``E* = E / (2 (1 - nu^2))`` in Pa (two beads of the same material)."""
-        return self.young / (2.0 * (1.0 - self.poisson**2))
+        """``E*`` in Pa: ``1/E* = (1 - nu_1^2)/E_1 + (1 - nu_2^2)/E_2``, which is
+        ``E / (2 (1 - nu^2))`` for two bodies of the same material."""
+        return 1.0 / sum((1.0 - nu**2) / E for E, nu in self._materials())
+
+    @property
+    def effective_shear_modulus(self) -> float:
+        """``G*`` in Pa: ``1/G* = (2 - nu_1)/G_1 + (2 - nu_2)/G_2``, ``G = E/(2(1+nu))``."""
+        return 1.0 / sum((2.0 - nu) * 2.0 * (1.0 + nu) / E for E, nu in self._materials())
 
     @property
     def shear_ratio(self) -> float:
-        """``Delta_K = k_s / k_n = 2 (1 - nu) / (2 - nu)``."""
-        return 2.0 * (1.0 - self.poisson) / (2.0 - self.poisson)
+        """``Delta_K = k_s / k_n = 4 G* / E*``; ``2 (1 - nu) / (2 - nu)`` for one material."""
+        return 4.0 * self.effective_shear_modulus / self.effective_modulus
+
+    def wall_stiffness(self, r_i: ArrayLike) -> tuple[np.ndarray, ...]:
+        """Stiffnesses of beads of radii ``r_i`` (m) on a flat (``R* = r_i``) pressed by
+        the static force ``normal_force``; the flat's material is the partner's."""
+        k_n = self._k_n(np.asarray(r_i, float))
+        return k_n, self.shear_ratio * k_n, np.full_like(k_n, self.g_b), np.full_like(k_n, self.g_t)
 
     @staticmethod
     def effective_radius(r_i, r_j):

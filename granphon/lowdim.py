@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike
 from .errors import GranphonError, check_int, check_positive
 from .packing import DEFAULT_DENSITY, DEFAULT_DIAMETER, make_packing
 
-__all__ = ["MONOLAYERS", "monolayer", "chain", "slab", "plane_heights"]
+__all__ = ["MONOLAYERS", "monolayer", "chain", "slab", "slab_bulk", "plane_heights"]
 
 #: The monolayer kinds and their coordination numbers.
 MONOLAYERS = {"triangular": 6, "square": 4, "honeycomb": 3}
@@ -180,6 +180,55 @@ def slab(atoms: Atoms, miller: ArrayLike = (0, 0, 1), n_layers: int = 10) -> Ato
     out.set_cell(cell, scale_atoms=False)
     out.pbc = (True, True, False)
     return _reduced_in_plane(out)
+
+
+def slab_bulk(atoms: Atoms, miller: ArrayLike = (0, 0, 1)) -> Atoms:
+    """The 3D crystal of :func:`slab` in the slab's own frame: one repeat along the
+    normal (``pbc = True``), the same in-plane cell, so that ``k`` in the slab's plane
+    means the same wave vector for both (bulk bands projected on the surface Brillouin
+    zone: ``omega(k_par + k_perp)`` over ``k_perp``)."""
+    from ase.build import surface
+
+    if not isinstance(atoms, Atoms) or not np.all(atoms.pbc):
+        raise GranphonError("slab_bulk needs a 3D-periodic packing (ase.Atoms with pbc=True)")
+    make_packing(atoms)
+    own = _primitive_miller(atoms, _miller(miller))
+    per_bead = abs(atoms.cell.volume) / len(atoms)
+    reference = _coordination(atoms)
+    for repeats in range(1, 13):  # ASE's periodic c is a lattice vector only for whole stackings
+        cut = surface(atoms, tuple(own), repeats, periodic=True)
+        if np.isclose(abs(cut.cell.volume) / len(cut), per_bead, rtol=1e-9) and np.array_equal(
+            np.sort(_coordination(cut)), np.sort(np.resize(reference, len(cut)))
+        ):
+            break
+    else:
+        raise GranphonError(
+            f"no periodic repeat of the planes ({' '.join(map(str, _miller(miller)))}) found "
+            "within 12 stacking periods"
+        )
+    cut.positions[:, 2] -= plane_heights(cut)[0]
+    cut.pbc = (True, True, False)
+    out = _reduced_in_plane(cut)
+    out.pbc = True
+    return out
+
+
+def _coordination(atoms: Atoms) -> np.ndarray:
+    """Number of touching neighbours of each bead (centre distance = sum of radii to
+    1e-6), searched on positions scaled by the mean diameter."""
+    from ase.neighborlist import neighbor_list
+
+    d = float(np.mean(atoms.arrays["diameter"]))
+    scaled = Atoms(
+        numbers=np.zeros(len(atoms), int),
+        positions=atoms.positions / d,
+        cell=np.asarray(atoms.cell) / d,
+        pbc=atoms.pbc,
+    )
+    r = atoms.arrays["diameter"] / d / 2
+    i, j, dist = neighbor_list("ijd", scaled, r * (1 + 1e-6), self_interaction=False)
+    touching = np.abs(dist - r[i] - r[j]) < 1e-6 * (r[i] + r[j])
+    return np.bincount(i[touching], minlength=len(atoms))
 
 
 def _reduced_in_plane(atoms: Atoms) -> Atoms:

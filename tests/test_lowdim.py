@@ -183,3 +183,58 @@ def test_bad_walls():
         gp.GranularCrystal(atoms, PAPER_LAW, walls=[Wall((0, 0, -A / 4), (0, 0, 1))])
     with pytest.raises(gp.GranphonError, match="normal"):
         Wall((0, 0, 0), (0, 0, 0))
+
+
+# --- slabs against the bulk, and where modes live ---------------------------------------
+def _projected_bulk(kpar, n_perp=801):
+    from granphon.lowdim import slab_bulk
+
+    bulk = gp.GranularCrystal(slab_bulk(gp.fcc(A, RHO), (0, 0, 1)), PAPER_LAW)
+    k_perp = np.linspace(-0.5, 0.5, n_perp)[:, None] * bulk.reciprocal_cell[2]
+    return bulk.omega(kpar + k_perp).ravel()
+
+
+def test_slab_bands_fill_the_projected_bulk_bands_as_the_slab_thickens():
+    """Every bulk frequency omega(k_par + k_perp) has a slab level ever closer to it: the
+    largest distance shrinks roughly as 1/N (measured 0.023, 0.009, 0.006, 0.003 of the
+    top frequency for N = 8, 16, 32, 64)."""
+    kpar = np.array([400.0, 900.0, 0.0])
+    bulk = _projected_bulk(kpar)
+    gaps = []
+    for n in (8, 16, 32):
+        omega = gp.GranularCrystal(slab(gp.fcc(A, RHO), (0, 0, 1), n), PAPER_LAW).omega(kpar)
+        gaps.append(np.min(np.abs(bulk[:, None] - omega[None, :]), axis=1).max() / bulk.max())
+    assert gaps[0] > gaps[1] > gaps[2]
+    assert gaps[2] < 0.01
+
+
+def test_slab_surface_mode_lies_below_the_bulk_and_sits_on_the_faces():
+    from granphon.localisation import surface_weight
+
+    kpar = np.array([400.0, 900.0, 0.0])
+    crystal = gp.GranularCrystal(slab(gp.fcc(A, RHO), (0, 0, 1), 20), PAPER_LAW)
+    modes = crystal.modes(kpar)
+    lowest = np.argsort(modes.omega)[:2]  # the two faces' surface waves
+    assert np.all(modes.omega[lowest] < _projected_bulk(kpar).min())
+    weight = surface_weight(crystal, modes, n_planes=2)
+    assert np.all(weight[lowest] > 0.8)  # 4 of 20 planes would hold 0.2 if spread evenly
+    np.testing.assert_allclose(surface_weight(crystal, modes, n_planes=10), 1.0, atol=1e-12)
+
+
+def test_dof_weights_of_a_bead_on_a_flat():
+    """At Gamma the vertical resonance is pure vertical translation, the spin pure
+    twisting; the weights of every mode sum to one."""
+    from granphon.localisation import dof_weights
+
+    atoms = Atoms("X", positions=[[0, 0, 0]], cell=np.diag([3 * A, 3 * A, 3 * A]))
+    atoms.pbc = (True, True, False)
+    atoms = gp.make_packing(atoms, diameter=A, density=RHO)
+    law = gp.LinearContact(KN, KS, 0.1 * KN * A**2, 0.2 * KS * A**2)
+    crystal = gp.GranularCrystal(atoms, law, walls=[Wall((0, 0, -A / 2), (0, 0, 1))])
+    modes = crystal.modes(np.zeros(3))
+    w = dof_weights(crystal, modes)
+    np.testing.assert_allclose(sum(w.values()), 1.0)
+    vertical = np.argmin(np.abs(modes.omega - np.sqrt(KN / M)))
+    spin = np.argmin(np.abs(modes.omega - np.sqrt(0.2 * KS * A**2 / INERTIA)))
+    assert w["vertical"][vertical] > 1 - 1e-9
+    assert w["twisting"][spin] > 1 - 1e-9
