@@ -14,14 +14,13 @@ import re
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from ase.cell import Cell
 
 from .errors import GranphonError, check_int
 from .packing import length_scale
 from .spacegroup import seekpath_points
 
 if TYPE_CHECKING:
-    from ase.cell import Cell
-
     from .crystal import GranularCrystal
 
 __all__ = ["band_path", "scaled_cell", "MAX_BAND_BYTES"]
@@ -36,12 +35,27 @@ MAX_BAND_BYTES = 2**30
 _POINT_NAME = re.compile(r"[A-Z][a-z0-9]*")
 
 
+class _PeriodicCell(Cell):
+    """An :class:`ase.cell.Cell` that knows which of its vectors are periodic, so that
+    ASE's Bravais-lattice analysis and band paths are those of the 2D (hexagonal,
+    square, ...) or 1D lattice of a monolayer, slab or chain."""
+
+    def __init__(self, array: np.ndarray, pbc: np.ndarray) -> None:
+        super().__init__(array)
+        self.periodic = np.array(pbc, bool)
+
+    def get_bravais_lattice(self, eps: float = 2e-4, *, pbc=None):  # noqa: ANN001, ANN201
+        return super().get_bravais_lattice(eps, pbc=self.periodic if pbc is None else pbc)
+
+    def bandpath(self, *args, pbc=None, **kwargs):  # noqa: ANN001, ANN002, ANN003, ANN201
+        return super().bandpath(*args, pbc=self.periodic if pbc is None else pbc, **kwargs)
+
+
 def scaled_cell(crystal: GranularCrystal) -> Cell:
     """The crystal's cell in units of the mean bead diameter, as an :class:`ase.cell.Cell`
-    (ASE's Bravais-lattice analysis and special points fail on cells in metres)."""
-    from ase.cell import Cell
-
-    return Cell(crystal.cell / length_scale(crystal.atoms))
+    (ASE's Bravais-lattice analysis and special points fail on cells in metres) that
+    analyses only the periodic directions (``crystal.pbc``)."""
+    return _PeriodicCell(crystal.cell / length_scale(crystal.atoms), crystal.pbc)
 
 
 def _bytes_per_kpoint(crystal) -> int:
