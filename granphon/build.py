@@ -143,4 +143,15 @@ def lattice(
         raise GranphonError(
             f"unknown lattice {name!r}: choose one of {', '.join(LATTICES)}"
         ) from None
+    import inspect
+
+    accepted = set(inspect.signature(builder).parameters) - {"diameter", "density"}
+    unknown = sorted(set(kwargs) - accepted)
+    if unknown:
+        options = ", ".join(sorted(accepted)) or "none"
+        hint = " (orientation is an option of 'fcc' only)" if "orientation" in unknown else ""
+        raise GranphonError(
+            f"lattice {name!r} does not take {', '.join(unknown)}: its options besides "
+            f"diameter (m) and density (kg/m^3) are: {options}{hint}"
+        )
     return builder(diameter, density, **kwargs)

@@ -173,7 +173,11 @@ class HertzMindlin(ContactLaw):
     def _k_n(self, r_eff):
         return np.cbrt(6.0 * self.normal_force * self.effective_modulus**2 * r_eff)
 
-    def stiffness(self, r_i, r_j):
+    def stiffness(self, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.ndarray, ...]:
+        for name, r in (("r_i", r_i), ("r_j", r_j)):
+            r = _finite_array(r)
+            if r is None or np.any(r <= 0):
+                raise GranphonError(f"bead radii {name} must be positive finite numbers (m)")
         k_n = self._k_n(self.effective_radius(r_i, r_j))
         return k_n, self.shear_ratio * k_n, np.full_like(k_n, self.g_b), np.full_like(k_n, self.g_t)
 
@@ -192,12 +196,30 @@ class HertzMindlin(ContactLaw):
             2.0 / 3.0
         )
 
-    def normal_force_at(self, overlap, diameter: float):
+    def normal_force_at(self, overlap: ArrayLike, diameter: ArrayLike) -> np.ndarray:
         """Hertz normal force ``F(delta) = 4/3 E* sqrt(R*) delta^(3/2)`` (N) for an
-        overlap ``delta`` (m, clipped at 0) between equal beads of ``diameter`` (m)."""
-        r_eff = diameter / 4.0
-        delta = np.clip(np.asarray(overlap, float), 0.0, None)
+        overlap ``delta`` (m, clipped at 0: beads apart carry no force) between equal beads
+        of ``diameter`` (m, > 0)."""
+        d, delta = (_finite_array(v) for v in (diameter, overlap))
+        if d is None or np.any(d <= 0):
+            raise GranphonError(f"diameter must be positive finite numbers (m), got {diameter!r}")
+        if delta is None:
+            raise GranphonError(
+                f"overlap must be finite numbers in m (negative: beads apart, no force), got "
+                f"{overlap!r}"
+            )
+        r_eff = d / 4.0
+        delta = np.clip(delta, 0.0, None)
         return 4.0 / 3.0 * self.effective_modulus * np.sqrt(r_eff) * delta**1.5
+
+
+def _finite_array(values: ArrayLike) -> np.ndarray | None:
+    """``values`` as a float array, or None unless they are all finite real numbers."""
+    try:
+        arr = np.asarray(values, float)
+    except (TypeError, ValueError):
+        return None
+    return arr if np.all(np.isfinite(arr)) else None
 
 
 # --- contact kinematics: the 6x6 blocks of the law ---------------------------------------

@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike
 from .build import bead_inertia, bead_mass, length_scale, validate_packing
 from .contacts import ContactLaw, contact_blocks, cross_matrix
 from .errors import GranphonError, ReadOnlyError
+from .packing import _UNIT_HINT, _check_sizes, reduced_cell
 
 if TYPE_CHECKING:
     from phonopy import Phonopy
@@ -125,28 +126,36 @@ def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) ->
 
     Two beads touch when their centre distance is ``(d_i + d_j) / 2`` within
     ``tolerance`` (relative).  The search runs on positions scaled by the mean bead
-    diameter (ASE's binning assumes lengths of order one).
+    diameter (ASE's binning assumes lengths of order one) in the Minkowski-reduced cell
+    (:func:`granphon.packing.reduced_cell`; ASE's search is slow on skewed cells); the
+    shifts are expressed in the packing's own cell.
 
     Raises
     ------
     GranphonError
-        Beads overlapping by more than the tolerance, or a bead with no contact.
+        A tolerance outside (0, 0.5); a bead larger than the lattice period; beads
+        overlapping by more than the tolerance; a bead with no contact; a contact law
+        whose stiffnesses are not finite, not of the radii's shape or a ``k_n <= 0``.
     """
     from ase.neighborlist import neighbor_list
 
     validate_packing(atoms)
-    if not np.isfinite(tolerance) or not 0 < tolerance < 0.5:
-        raise GranphonError(f"contact tolerance must be in (0, 0.5), got {tolerance!r}")
+    tolerance = _check_tolerance(tolerance)
+    _check_sizes(atoms, tolerance)
     scale = length_scale(atoms)
     radius = atoms.arrays["diameter"] / 2.0
+    # search in the Minkowski-reduced cell (ASE's search is slow on skewed cells), then
+    # express the shifts in the user's cell: S_user = S_reduced @ op
+    rcell, op = reduced_cell(atoms)
     scaled = Atoms(
         numbers=np.zeros(len(atoms), int),
         positions=atoms.get_positions() / scale,
-        cell=np.asarray(atoms.cell) / scale,
+        cell=rcell / scale,
         pbc=True,
     )
     cutoffs = radius / scale * (1.0 + tolerance)
     i, j, dist, S = neighbor_list("ijdS", scaled, cutoffs, self_interaction=False)
+    S = S @ op
     dist = dist * scale
     contact_dist = radius[i] + radius[j]
     overlap = dist < contact_dist * (1.0 - tolerance)
@@ -160,10 +169,12 @@ def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) ->
         )
     lonely = np.setdiff1d(np.arange(len(atoms)), i)
     if len(lonely):
+        near = _nearest_distance(atoms, rcell, int(lonely[0]))
         raise GranphonError(
             f"bead(s) {lonely.tolist()} touch no other bead (no centre distance equals the sum "
-            f"of radii within relative tolerance {tolerance:g}): fix the positions or diameters, "
-            "or raise the contact tolerance"
+            f"of radii within relative tolerance {tolerance:g}; bead {lonely[0]} has diameter "
+            f"{2 * radius[lonely[0]]:.6g} m and its nearest neighbour at {near:.6g} m): fix "
+            f"the positions or diameters ({_UNIT_HINT}), or raise the contact tolerance"
         )
     # keep each contact once (i < j, or an image of itself with a positive shift), then
     # rebuild both directions exactly so that the dynamical matrix is exactly Hermitian
@@ -178,9 +189,76 @@ def find_contacts(atoms: Atoms, contact: ContactLaw, tolerance: float = 1e-3) ->
     vector = np.concatenate([branch, -branch])
     normal = vector / np.linalg.norm(vector, axis=1, keepdims=True)
     r_i, r_j = radius[ii], radius[jj]
-    k_n, k_s, g_b, g_t = (np.asarray(v, float) for v in contact.stiffness(r_i, r_j))
+    k_n, k_s, g_b, g_t = _law_stiffness(contact, r_i, r_j)
     reverse = np.concatenate([np.arange(m, 2 * m), np.arange(m)])
     return Contacts(ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse)
+
+
+def _check_tolerance(tolerance: object) -> float:
+    """The relative contact tolerance as a float in (0, 0.5), or a GranphonError."""
+    try:
+        tol = float(tolerance)
+    except (TypeError, ValueError):
+        tol = float("nan")
+    if not np.isfinite(tol) or not 0 < tol < 0.5:
+        raise GranphonError(
+            f"contact tolerance must be a relative overlap in (0, 0.5) (default 1e-3: centre "
+            f"distances within 0.1 % of the sum of radii touch), got {tolerance!r}"
+        )
+    return tol
+
+
+def _nearest_distance(atoms: Atoms, rcell: np.ndarray, bead: int) -> float:
+    """Distance (m) from ``bead`` to the nearest other bead or image (27 images of the
+    reduced cell ``rcell``: exact or close for a reduced cell, enough for a message)."""
+    pos = atoms.get_positions()
+    images = np.array(np.meshgrid(*[(-1, 0, 1)] * 3, indexing="ij")).reshape(3, -1).T @ rcell
+    d = np.linalg.norm(pos[None, :, :] + images[:, None, :] - pos[bead], axis=2)
+    d[d == 0] = np.inf
+    return float(d.min())
+
+
+#: Names and units of the four stiffnesses a contact law returns, for messages.
+_STIFFNESSES = (("k_n", "N/m"), ("k_s", "N/m"), ("g_b", "N m/rad"), ("g_t", "N m/rad"))
+
+
+def _law_stiffness(contact: ContactLaw, r_i: np.ndarray, r_j: np.ndarray) -> list[np.ndarray]:
+    """The law's four stiffnesses for every contact, each of shape (E,) (scalars are
+    broadcast), checked: finite, and ``k_n > 0`` (negative ``k_s``, ``g_b``, ``g_t`` are a
+    softening, e.g. under tension: the eigensolver then reports an unstable packing)."""
+    law = type(contact).__name__
+    values = contact.stiffness(r_i, r_j)
+    try:
+        values = list(values)
+    except TypeError:
+        values = None
+    if values is None or len(values) != 4:
+        raise GranphonError(
+            f"{law}.stiffness(r_i, r_j) must return four values (k_n, k_s, g_b, g_t), got "
+            f"{type(values).__name__ if values is None else len(values)}"
+        )
+    out = []
+    for (name, unit), value in zip(_STIFFNESSES, values, strict=True):
+        try:
+            arr = np.broadcast_to(np.asarray(value, float), r_i.shape).copy()
+        except (TypeError, ValueError):
+            raise GranphonError(
+                f"{law}.stiffness returned {name} of shape {np.shape(value)} for {len(r_i)} "
+                f"contacts: return real numbers ({unit}), one or one per contact (the shape of "
+                "the radii)"
+            ) from None
+        # negative k_s, g_b, g_t are a softening (a contact under tension, prestress):
+        # allowed, the eigensolver reports an unstable packing; a contact needs k_n > 0
+        low = (arr <= 0) if name == "k_n" else np.zeros(arr.shape, bool)
+        if not np.all(np.isfinite(arr)) or np.any(low):
+            bad = float(arr[~np.isfinite(arr) | low][0])
+            rule = " and positive" if name == "k_n" else ""
+            raise GranphonError(
+                f"{law}.stiffness returned {name} = {bad!r} {unit}: every contact's {name} must "
+                f"be finite{rule}; fix the contact law"
+            )
+        out.append(arr)
+    return out
 
 
 class GranularCrystal:
@@ -223,6 +301,8 @@ class GranularCrystal:
                 f"contact must be a granphon contact law (LinearContact or HertzMindlin), got "
                 f"{type(contact).__name__}"
             )
+        validate_packing(atoms)
+        tolerance = _check_tolerance(tolerance)
         own = atoms.copy()
         contacts = find_contacts(own, contact, tolerance)
         c = contacts

@@ -19,6 +19,7 @@ and its eigenvalues are ``omega^2`` in (rad/s)^2.  The paper writes waves as
 
 from __future__ import annotations
 
+import reprlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -47,12 +48,22 @@ _MATRIX_BYTES = 64 * 2**20  # memory per chunk of k-points
 
 
 def as_kpoints(k: ArrayLike, name: str = "k") -> np.ndarray:
-    """Validate wave vectors: array-like (..., 3) of finite real numbers (rad/m)."""
+    """Validate wave vectors: array-like (..., 3) of finite real numbers (rad/m).
+
+    Complex numbers are refused (a complex wavenumber is an evanescent wave, which
+    ``omega(k)`` of real k does not describe), as are text and ragged lists.
+    """
+    if _is_complex(k):
+        raise GranphonError(
+            f"{name} has complex components: a complex wavenumber describes an evanescent "
+            "(decaying) wave, which is not supported by omega(k); give real Cartesian wave "
+            "vectors in rad/m"
+        )
     try:
         arr = np.asarray(k, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise GranphonError(
-            f"{name} must be real numbers of shape (..., 3) in rad/m, got {k!r}"
+            f"{name} must be real numbers of shape (..., 3) in rad/m, got {reprlib.repr(k)}"
         ) from None
     if arr.ndim == 0 or arr.shape[-1] != 3:
         raise GranphonError(
@@ -62,6 +73,29 @@ def as_kpoints(k: ArrayLike, name: str = "k") -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise GranphonError(f"{name} contains NaN or infinite values: give finite rad/m")
     return arr
+
+
+def _as_direction(direction: ArrayLike) -> np.ndarray:
+    """Directions of approach to k = 0 for the mode character: (3,) or (..., 3), each
+    finite, real and non-zero (any length)."""
+    d = as_kpoints(direction, "direction")
+    if np.any(np.all(d == 0, axis=-1)):
+        raise GranphonError(
+            f"direction must be a non-zero Cartesian vector (e.g. (1, 0, 0)), got {direction!r}: "
+            "it says along which direction k approaches 0 for the mode labels"
+        )
+    return d
+
+
+def _is_complex(values: ArrayLike) -> bool:
+    """Whether ``values`` holds complex numbers (a complex array, or complex objects)."""
+    try:
+        arr = np.asarray(values)
+    except (TypeError, ValueError):  # ragged: as_kpoints refuses it
+        return False
+    if arr.dtype.kind == "O":
+        return any(isinstance(v, complex) for v in arr.ravel())
+    return arr.dtype.kind == "c"
 
 
 @dataclass
@@ -387,7 +421,7 @@ class DynamicalMatrix:
         Modes
         """
         k = as_kpoints(k)
-        d = None if direction is None else as_kpoints(direction, "direction")
+        d = None if direction is None else _as_direction(direction)
         omega, vec = self.eigh(k.reshape(-1, 3))
         trans, long_, axial, labels = classify(vec, mode_directions(k, d))
         shp = k.shape[:-1]

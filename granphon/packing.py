@@ -18,7 +18,14 @@ from numpy.typing import ArrayLike
 
 from .errors import GranphonError
 
-__all__ = ["make_packing", "validate_packing", "bead_mass", "bead_inertia", "length_scale"]
+__all__ = [
+    "make_packing",
+    "validate_packing",
+    "reduced_cell",
+    "bead_mass",
+    "bead_inertia",
+    "length_scale",
+]
 
 
 def make_packing(
@@ -37,32 +44,94 @@ def make_packing(
     Returns
     -------
     ase.Atoms
-        A copy with ``pbc=True`` and validated per-bead arrays.
+        A copy with validated per-bead arrays.
+
+    Raises
+    ------
+    GranphonError
+        Not an ``ase.Atoms``; a diameter or density that is not a positive number (or one
+        per bead); a packing :func:`validate_packing` refuses.
     """
+    _check_atoms(atoms)
     out = atoms.copy()
     n = len(out)
     for name, value in (("diameter", diameter), ("density", density)):
         if value is not None:
-            arr = np.broadcast_to(np.asarray(value, float), (n,)).copy()
-            out.set_array(name, arr)
+            out.set_array(name, _per_bead(name, value, n))
     validate_packing(out)
     return out
 
 
-def validate_packing(atoms: Atoms) -> None:
-    """Raise :class:`GranphonError` unless ``atoms`` is a usable packing."""
+#: SI units of the per-bead arrays, for messages.
+_UNITS = {"diameter": "m", "density": "kg/m^3"}
+
+#: Smallest packing fraction (bead volume / cell volume) taken for a packing: below it
+#: the beads are thousands of diameters apart, a unit mix-up (positions and cell in
+#: other units than the diameters), and ASE's neighbour search would bin ~1e9 cells.
+MIN_PACKING_FRACTION = 1e-6
+
+#: Largest overlap of a bead with its own periodic image that any contact tolerance
+#: (< 0.5, :func:`granphon.crystal.find_contacts`) could accept.
+_MAX_TOLERANCE = 0.5
+
+_UNIT_HINT = "diameters and positions are both in metres"
+
+
+def _check_atoms(atoms: object) -> None:
     if not isinstance(atoms, Atoms):
-        raise GranphonError(f"expected an ase.Atoms packing, got {type(atoms).__name__}")
+        raise GranphonError(
+            f"expected an ase.Atoms packing, got {type(atoms).__name__}: build one with "
+            "granphon.fcc(), granphon.lattice(name) or granphon.make_packing(ase.Atoms(...), "
+            "diameter=..., density=...)"
+        )
+
+
+def _per_bead(name: str, value: ArrayLike, n: int) -> np.ndarray:
+    """``value`` as a float array of shape (n,), or a GranphonError naming ``name``."""
+    unit = _UNITS[name]
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "biuf":  # text, objects, complex numbers
+        try:
+            arr = np.asarray(value, dtype=float) if arr.dtype.kind in "US" else None
+        except (TypeError, ValueError):
+            arr = None
+        if arr is None:
+            raise GranphonError(
+                f"{name} must be real numbers in {unit} (one number, or one per bead), got "
+                f"{value!r}"
+            )
+    if arr.ndim > 1 or (arr.ndim == 1 and len(arr) != n):
+        raise GranphonError(
+            f"{name} must be one number or one per bead: the packing has {n} bead(s), got "
+            f"shape {arr.shape} ({name} in {unit})"
+        )
+    return np.broadcast_to(arr.astype(float), (n,)).copy()
+
+
+def validate_packing(atoms: Atoms) -> None:
+    """Raise :class:`GranphonError` unless ``atoms`` is a usable packing.
+
+    Usable: an ``ase.Atoms`` with beads, periodic in all three directions, a cell of
+    non-zero volume, positive finite per-bead ``diameter`` (m) and ``density`` (kg/m^3),
+    finite positions, no bead larger than the shortest lattice period (it would overlap
+    its own image: a unit mix-up) and beads filling at least
+    :data:`MIN_PACKING_FRACTION` of the cell (else they are lost in it: a unit mix-up).
+    """
+    _check_atoms(atoms)
     if len(atoms) == 0:
         raise GranphonError("the packing has no beads: add at least one atom")
     if not np.all(atoms.pbc):
         raise GranphonError(
-            "the packing must be periodic in all three directions: set atoms.pbc = True "
-            "and give a full 3x3 cell"
+            f"the packing has pbc = {np.asarray(atoms.pbc).tolist()}: packings that are not "
+            "periodic in all three directions (slabs, chains, clusters) are not yet supported; "
+            "granphon supports 3D-periodic packings: set atoms.pbc = True and give a full 3x3 "
+            "cell in metres (e.g. a slab with a vacuum gap is not a granular crystal)"
         )
-    if abs(atoms.cell.volume) <= 0 or not np.isfinite(atoms.cell.volume):
+    cell = np.asarray(atoms.cell, float)
+    if not np.all(np.isfinite(cell)) or _degenerate(cell):
         raise GranphonError(
-            "the cell is degenerate (zero volume): give three independent cell vectors in metres"
+            "the cell is degenerate (zero volume) or not finite: give three independent cell "
+            f"vectors in metres, got {cell.tolist()}"
         )
     for name in ("diameter", "density"):
         if name not in atoms.arrays:
@@ -70,8 +139,9 @@ def validate_packing(atoms: Atoms) -> None:
                 f"the packing has no per-bead '{name}' array: use granphon.make_packing(atoms, "
                 f"{name}=...) or atoms.set_array('{name}', values)"
             )
-        arr = np.asarray(atoms.arrays[name], float)
-        if arr.shape != (len(atoms),) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        arr = atoms.arrays[name]
+        ok = arr.dtype.kind in "biuf" and arr.shape == (len(atoms),)
+        if not ok or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
             raise GranphonError(
                 f"'{name}' must be positive and finite for every bead (SI units: diameter in m, "
                 f"density in kg/m^3); got {arr!r}"
@@ -79,6 +149,55 @@ def validate_packing(atoms: Atoms) -> None:
     pos = atoms.get_positions()
     if not np.all(np.isfinite(pos)):
         raise GranphonError("bead positions must be finite numbers (m)")
+    _check_sizes(atoms, _MAX_TOLERANCE)
+
+
+def _degenerate(cell: np.ndarray) -> bool:
+    """Whether the cell vectors (rows) are linearly dependent (to round-off)."""
+    norms = np.linalg.norm(cell, axis=1)
+    return bool(np.any(norms == 0) or abs(np.linalg.det(cell)) <= 1e-12 * np.prod(norms))
+
+
+def reduced_cell(atoms: Atoms) -> tuple[np.ndarray, np.ndarray]:
+    """The Minkowski-reduced cell of a packing (shortest cell vectors, same lattice).
+
+    Returns
+    -------
+    cell : ndarray, shape (3, 3)
+        Reduced cell vectors as rows, m (``cell = op @ atoms.cell``).
+    op : ndarray of int, shape (3, 3)
+        The unimodular matrix: a shift ``S`` in reduced-cell units is ``S @ op`` in units
+        of ``atoms.cell``.
+    """
+    from ase.geometry import minkowski_reduce
+
+    scale = length_scale(atoms)
+    rcell, op = minkowski_reduce(np.asarray(atoms.cell, float) / scale)
+    return np.asarray(rcell) * scale, np.asarray(op, int)
+
+
+def _check_sizes(atoms: Atoms, tolerance: float) -> None:
+    """Refuse beads larger than the lattice period (a bead would overlap its own periodic
+    image by more than ``tolerance``) or beads lost in a huge cell: both are unit mix-ups,
+    checked before any neighbour search (which they make hang or overflow)."""
+    d = np.asarray(atoms.arrays["diameter"], float)
+    rcell, _ = reduced_cell(atoms)
+    period = float(np.min(np.linalg.norm(rcell, axis=1)))  # the shortest lattice vector
+    big = int(np.argmax(d))
+    if d[big] * (1.0 - tolerance) > period:
+        raise GranphonError(
+            f"bead {big} (diameter {d[big]:.6g} m) is larger than the shortest period of the "
+            f"cell ({period:.6g} m; {d[big] / period:.3g} times larger): it would overlap its "
+            f"own periodic image; check the units: {_UNIT_HINT} (SI), e.g. 2 mm = 2e-3"
+        )
+    volume = abs(float(np.linalg.det(np.asarray(atoms.cell, float))))
+    fraction = float(np.sum(np.pi * d**3 / 6.0)) / volume
+    if fraction < MIN_PACKING_FRACTION:
+        raise GranphonError(
+            f"the beads fill only {fraction:.3g} of the cell volume ({len(d)} bead(s) of mean "
+            f"diameter {np.mean(d):.6g} m in {volume:.6g} m^3): they are far too small for "
+            f"the cell, a unit mix-up; check the units: {_UNIT_HINT} (SI), e.g. 2 mm = 2e-3"
+        )
 
 
 def bead_mass(atoms: Atoms) -> np.ndarray:

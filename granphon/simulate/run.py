@@ -243,7 +243,14 @@ def wave_propagation(
     kernel = LinearKernel(sc, dt**2) if hertz is None else HertzKernel(sc, hertz, dt**2)
     q0, v0 = initial_state(excitation, sc, amplitude, polarization, omega_max)
     state = _start(kernel, q0, v0, dt)
-    recorder = Recorder(sc, n_samples, dt, state, None if hertz is None else kernel)
+    try:
+        recorder = Recorder(sc, n_samples, dt, state, None if hertz is None else kernel)
+    except MemoryError:
+        gib = 2 * n_samples * sc.n_layers * 6 * 8 / 2**30
+        raise GranphonError(
+            f"recording {n_samples} samples of {sc.n_layers} layers needs {gib:.3g} GiB: use "
+            "fewer samples (n_samples) or layers (n_layers)"
+        ) from None
     if progress is None:
         progress = sc.n_beads * substeps * n_samples > PROGRESS_BEAD_STEPS
     elapsed = _integrate(kernel, recorder, substeps, sample_dt, progress)

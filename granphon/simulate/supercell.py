@@ -22,16 +22,19 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..crystal import GranularCrystal
 from ..errors import GranphonError, check_int
 
 if TYPE_CHECKING:
     from ase import Atoms
 
-    from ..crystal import GranularCrystal
-
 __all__ = ["LayeredSupercell", "layered_supercell"]
 
 _SEARCH = 6  # range of integer coefficients searched for lattice vectors
+
+#: Largest supercell built (beads): beyond it the arrays alone outgrow a machine's
+#: memory; run such boxes with :mod:`granphon.lammps` on a cluster.
+MAX_BEADS = 10**8
 
 
 def _as_direction(direction: ArrayLike) -> np.ndarray:
@@ -335,9 +338,21 @@ def layered_supercell(
         Layers not defined or not equally spaced along ``direction``; a layer count
         that does not fit the stacking period; a bad cross section.
     """
+    if not isinstance(crystal, GranularCrystal):
+        raise GranphonError(
+            f"the simulation needs a granphon.GranularCrystal, got {type(crystal).__name__}: "
+            "build one with granphon.GranularCrystal(atoms, contact_law)"
+        )
     d = _as_direction(direction)
     n_layers, c1, c2 = _check_size(n_layers, cross_section)
     st = _stacking(crystal, d)
+    n_beads = n_layers // st.per_plane * c1 * c2 * crystal.n_beads
+    if n_beads > MAX_BEADS:
+        raise GranphonError(
+            f"a supercell of n_layers = {n_layers} with cross_section = {(c1, c2)} holds "
+            f"{n_beads:.3g} beads, more than {MAX_BEADS:.0e} (memory): use fewer layers (the "
+            "paper's box has 200 layers of 4 x 4 beads), or granphon.lammps on a cluster"
+        )
     if n_layers % st.period:
         raise GranphonError(
             f"n_layers = {n_layers} does not fit the lattice: along {d.round(6).tolist()} the "

@@ -57,7 +57,11 @@ def choose_time_step(
     substeps : int
         ``sample_dt / dt``.
     """
-    if not 0 < accuracy:
+    try:
+        ok = float(accuracy) > 0  # NaN compares False
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
         raise GranphonError(f"accuracy must be a positive number of bins, got {accuracy!r}")
     tol = accuracy * 2 * np.pi / (n_samples * sample_dt)
     n = max(1, math.ceil(sample_dt * omega_max / 1.9))
@@ -88,6 +92,32 @@ def _given_step(dt: float, omega_max: float, sample_dt: float) -> tuple[float, i
             f"use e.g. dt = {sample_dt / max(1, math.ceil(ratio)):.6g} s"
         )
     return sample_dt / substeps, substeps
+
+
+#: Largest undersampling ``sample_dt omega_max / pi`` accepted (with a warning): beyond
+#: it the map is pure aliasing and every sample costs hundreds of steps (likely a unit
+#: mix-up: ``sample_dt`` is in s).
+MAX_UNDERSAMPLING = 100.0
+
+
+def _check_sampling(omega_max: float, sample_dt: float, n_samples: int) -> None:
+    """Refuse a sampling that cannot show the dispersion: a record too short to resolve
+    the highest frequency, or a hopelessly undersampled one (both unit mix-ups)."""
+    record = n_samples * sample_dt
+    if 2 * np.pi / record > omega_max:
+        raise GranphonError(
+            f"the record (n_samples * sample_dt = {record:.4g} s) is shorter than one period "
+            f"of the fastest mode (2 pi / omega_max = {2 * np.pi / omega_max:.4g} s): the map "
+            "would hold every branch in its first frequency bin; sample_dt is in seconds (the "
+            "paper's is 1e-6 s with 2048 samples)"
+        )
+    if sample_dt * omega_max / np.pi > MAX_UNDERSAMPLING:
+        raise GranphonError(
+            f"sample_dt = {sample_dt:.4g} s undersamples the fastest mode (omega_max = "
+            f"{omega_max:.4g} rad/s) by a factor {sample_dt * omega_max / np.pi:.3g}: the map "
+            "would be pure aliasing; sample_dt is in seconds, use sample_dt < pi / omega_max "
+            f"= {np.pi / omega_max:.4g} s (the paper's is 1e-6 s)"
+        )
 
 
 def time_step(
@@ -122,6 +152,7 @@ def time_step(
     GranphonError
         An unstable step, or one that does not divide ``sample_dt``.
     """
+    _check_sampling(omega_max, sample_dt, n_samples)
     if dt is None:
         dt, substeps = choose_time_step(omega_max, sample_dt, n_samples, accuracy)
     else:
