@@ -14,20 +14,19 @@ crystal.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING
 
 import numpy as np
 from ase import Atoms
 from numpy.typing import ArrayLike
 
+from .contact_list import Contacts, _check_tolerance, _read_only, find_contacts
 from .contacts import ContactLaw, contact_blocks, cross_matrix
 from .errors import GranphonError, ReadOnlyError
 from .mechanisms import warn_mechanisms
 from .packing import (
     bead_inertia,
     bead_mass,
-    length_scale,
     periodic_reciprocal,
     validate_packing,
 )
@@ -42,168 +41,6 @@ if TYPE_CHECKING:
     from .mechanisms import ZeroModeReport
 
 __all__ = ["Contacts", "GranularCrystal", "cross_matrix", "contact_blocks", "find_contacts"]
-
-
-@dataclass(frozen=True)
-class Contacts:
-    """Directed contact list of a periodic packing: every contact appears twice,
-    once from each bead (the paper's sum over beads ``beta`` touching ``alpha``).
-
-    Attributes (E directed contacts)
-    --------------------------------
-    i, j : int arrays (E,)
-        Bead indices in the cell (``j`` may equal ``i`` for a contact with an image).
-    shift : int array (E, 3)
-        Cell offset of bead ``j``: its position is ``x_j + shift @ cell``.
-    vector : float array (E, 3)
-        Branch vector ``D = x_j + shift @ cell - x_i`` in m (paper, eq. ``eqDab``).
-    normal : float array (E, 3)
-        ``D / |D|``.
-    r_i, r_j : float arrays (E,)
-        Radii (m).
-    k_n, k_s, g_b, g_t : float arrays (E,)
-        Stiffnesses (N/m, N m/rad).
-    reverse : int array (E,)
-        Index of the same contact seen from the other bead.
-    """
-
-    i: np.ndarray
-    j: np.ndarray
-    shift: np.ndarray
-    vector: np.ndarray
-    normal: np.ndarray
-    r_i: np.ndarray
-    r_j: np.ndarray
-    k_n: np.ndarray
-    k_s: np.ndarray
-    g_b: np.ndarray
-    g_t: np.ndarray
-    reverse: np.ndarray
-
-    def __post_init__(self) -> None:
-        # read-only copies: the crystal caches its dynamical matrix from these arrays
-        for f in fields(self):
-            object.__setattr__(self, f.name, _read_only(getattr(self, f.name)))
-
-    def __setstate__(self, state: dict) -> None:  # copies and pickles stay read-only
-        for name, value in state.items():
-            object.__setattr__(self, name, _read_only(value))
-
-    def __len__(self) -> int:
-        return len(self.i)
-
-    @property
-    def n_undirected(self) -> int:
-        """Number of distinct contacts per cell."""
-        return len(self.i) // 2
-
-    def coordination(self, n_beads: int) -> np.ndarray:
-        """Number of contacts of each bead, shape (n_beads,)."""
-        return np.bincount(self.i, minlength=n_beads)
-
-
-def _read_only(values: ArrayLike) -> np.ndarray:
-    """A read-only copy of ``values`` (any shape and dtype)."""
-    out = np.array(values)
-    out.flags.writeable = False
-    return out
-
-
-def _positive_shifts(shift: ArrayLike) -> np.ndarray:
-    """Which integer cell shifts are lexicographically positive (their first non-zero
-    component is positive), exactly for any integers: of ``s`` and ``-s`` exactly one
-    is positive unless ``s = 0``.
-
-    Parameters
-    ----------
-    shift : array_like of int, shape (E, 3)
-        Cell offsets (in units of the cell vectors).
-
-    Returns
-    -------
-    ndarray of bool, shape (E,)
-    """
-    s = np.asarray(shift)
-    nonzero = s != 0
-    first = np.argmax(nonzero, axis=1)  # index of the first non-zero component
-    lead = np.take_along_axis(s, first[:, None], axis=1)[:, 0]
-    return nonzero.any(axis=1) & (lead > 0)
-
-
-def find_contacts(
-    atoms: Atoms,
-    contact: ContactLaw,
-    tolerance: float = 1e-3,
-    held: ArrayLike | None = None,
-) -> Contacts:
-    """Detect the contacts of a packing with ASE's neighbour list.
-
-    Two beads touch when their centre distance is ``(d_i + d_j) / 2`` within
-    ``tolerance`` (relative).  Images are searched only along the periodic cell
-    vectors (``atoms.pbc``).  The search runs on positions scaled by the mean bead
-    diameter (ASE's binning assumes lengths of order one).
-
-    Parameters
-    ----------
-    held : array of int, optional
-        Beads held by something else (a wall), which may touch no other bead.
-
-    Raises
-    ------
-    GranphonError
-        Beads overlapping by more than the tolerance, or a bead with no contact.
-    """
-    from ase.neighborlist import neighbor_list
-
-    validate_packing(atoms)
-    if not np.isfinite(tolerance) or not 0 < tolerance < 0.5:
-        raise GranphonError(f"contact tolerance must be in (0, 0.5), got {tolerance!r}")
-    scale = length_scale(atoms)
-    radius = atoms.arrays["diameter"] / 2.0
-    scaled = Atoms(
-        numbers=np.zeros(len(atoms), int),
-        positions=atoms.get_positions() / scale,
-        cell=np.asarray(atoms.cell) / scale,
-        pbc=atoms.pbc,
-    )
-    cutoffs = radius / scale * (1.0 + tolerance)
-    i, j, dist, S = neighbor_list("ijdS", scaled, cutoffs, self_interaction=False)
-    dist = dist * scale
-    contact_dist = radius[i] + radius[j]
-    overlap = dist < contact_dist * (1.0 - tolerance)
-    if np.any(overlap):
-        k = int(np.argmax(overlap))
-        raise GranphonError(
-            f"beads {i[k]} and {j[k]} overlap: centre distance {dist[k]:.6g} m but diameters "
-            f"imply contact at {contact_dist[k]:.6g} m (relative overlap "
-            f"{1 - dist[k] / contact_dist[k]:.3g} > tolerance {tolerance:g}); fix the positions, "
-            "the diameters, or raise the contact tolerance"
-        )
-    lonely = np.setdiff1d(np.arange(len(atoms)), i)
-    if held is not None:
-        lonely = np.setdiff1d(lonely, held)
-    if len(lonely):
-        raise GranphonError(
-            f"bead(s) {lonely.tolist()} touch no other bead (no centre distance equals the sum "
-            f"of radii within relative tolerance {tolerance:g}): fix the positions or diameters, "
-            "or raise the contact tolerance"
-        )
-    # keep each contact once (i < j, or an image of itself with a positive shift), then
-    # rebuild both directions exactly so that the dynamical matrix is exactly Hermitian
-    keep = (i < j) | ((i == j) & _positive_shifts(S))
-    i, j, S = i[keep], j[keep], S[keep]
-    pos = atoms.get_positions()
-    branch = pos[j] + S @ np.asarray(atoms.cell) - pos[i]
-    m = len(i)
-    ii = np.concatenate([i, j])
-    jj = np.concatenate([j, i])
-    shift = np.concatenate([S, -S]).astype(int)
-    vector = np.concatenate([branch, -branch])
-    normal = vector / np.linalg.norm(vector, axis=1, keepdims=True)
-    r_i, r_j = radius[ii], radius[jj]
-    k_n, k_s, g_b, g_t = (np.asarray(v, float) for v in contact.stiffness(r_i, r_j))
-    reverse = np.concatenate([np.arange(m, 2 * m), np.arange(m)])
-    return Contacts(ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse)
 
 
 class GranularCrystal:
@@ -265,8 +102,9 @@ class GranularCrystal:
                 f"contact must be a granphon contact law (LinearContact or HertzMindlin), got "
                 f"{type(contact).__name__}"
             )
+        validate_packing(atoms)
+        tolerance = _check_tolerance(tolerance)
         own = atoms.copy()
-        validate_packing(own)
         on_walls = find_wall_contacts(own, walls, contact, tolerance)
         contacts = find_contacts(own, contact, tolerance, held=on_walls.bead)
         c = contacts

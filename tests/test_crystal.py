@@ -7,7 +7,7 @@ import pytest
 from conftest import RHO, A
 
 import granphon as gp
-from granphon.crystal import _positive_shifts
+from granphon.contact_list import _positive_shifts
 from granphon.errors import ReadOnlyError
 
 

@@ -85,6 +85,9 @@ class Command:
             )
         names = model_names(args.models)
         crystal = crystal_from_args(args)
+        if crystal.dimension != 3 and args.models is None:
+            names = []  # continuum models describe 3D crystals only
+            print(f"no continuum overlay: the packing is {crystal.dimension}D-periodic")
         path = args.path or DEFAULT_PATHS.get(args.lattice.lower(), "auto")
         bs = crystal.band_structure(path, args.points)
         if not bs.distance[-1] > 0:
