@@ -154,7 +154,8 @@ def _causes(
 ) -> tuple[str, ...]:
     c = crystal.contacts
     out = []
-    if n_parts > 1 or span < crystal.dimension:
+    walls = crystal.wall_contacts
+    if n_parts > 1 or span < crystal.dimension and not _anchored(crystal):
         out.append(
             f"the contact network has {n_parts} separate part(s) and connects only {span} of "
             f"{crystal.dimension} periodic directions (layers or chains that do not touch)"
@@ -166,7 +167,24 @@ def _causes(
             f"{int(free_rot.sum()) // 2} contact(s) with k_s = 0 and g_b = 0 (frictionless) "
             "do not resist bead rotation: give them sliding or rolling stiffness"
         )
+    if len(walls) and np.any(walls.g_b == 0):
+        out.append(
+            "beads on a wall without rolling resistance (g_b = 0) roll on it, and without "
+            "twisting resistance (g_t = 0) spin about its normal: give the wall contact g_b, "
+            "g_t > 0 to lift these branches"
+        )
+    if crystal.dimension == 2 and not len(walls) and np.all(c.g_b == 0):
+        normal = np.cross(*crystal.cell[crystal.pbc])
+        normal = np.abs(normal / np.linalg.norm(normal)) ** 2
+        flexural = float(dof_weight[:3] @ normal + dof_weight[3:] @ (1 - normal))
+        if flexural > 0.5:
+            out.append(
+                "a frictional layer (g_b = 0) has no bending stiffness: out-of-plane "
+                "(flexural) motion combined with rolling deforms no contact; rolling "
+                "resistance g_b > 0 lifts it"
+            )
     coordination = c.coordination(crystal.n_beads)
+    coordination = coordination + np.bincount(walls.bead, minlength=crystal.n_beads)
     weak = np.flatnonzero((coordination < 3) & (bead_weight > 1e-6))
     if len(weak):
         out.append(

@@ -13,6 +13,10 @@ import granphon as gp
 from granphon.lowdim import chain, monolayer, plane_heights, slab
 from granphon.walls import Wall
 
+# frictional layers, chains and beads on a flat have true mechanisms (flexure, rolling):
+# the warning is tested below and in test_mechanisms.py
+pytestmark = pytest.mark.filterwarnings("ignore::granphon.errors.MechanismWarning")
+
 KN, KS = PAPER_LAW.k_n, PAPER_LAW.k_s
 M = RHO * np.pi * A**3 / 6
 INERTIA = M * A**2 / 10
@@ -238,3 +242,17 @@ def test_dof_weights_of_a_bead_on_a_flat():
     spin = np.argmin(np.abs(modes.omega - np.sqrt(0.2 * KS * A**2 / INERTIA)))
     assert w["vertical"][vertical] > 1 - 1e-9
     assert w["twisting"][spin] > 1 - 1e-9
+
+
+def test_frictional_square_layer_warns_of_flexure_and_rolling_resistance_lifts_it():
+    import warnings
+
+    atoms = monolayer("square", A, RHO)
+    with pytest.warns(gp.MechanismWarning, match="no bending stiffness"):
+        gp.GranularCrystal(atoms, PAPER_LAW)
+    law = gp.LinearContact(KN, KS, 0.01 * KN * A**2, 0.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", gp.MechanismWarning)
+        crystal = gp.GranularCrystal(atoms, law)
+    omega = crystal.omega(np.array([300.0, 700.0, 0.0]))
+    assert omega.min() > 1e-3 * omega.max()
