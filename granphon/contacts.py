@@ -49,7 +49,7 @@ __all__ = [
 class ContactLaw:
     """Base class: a law that gives the four stiffnesses of each contact."""
 
-    def stiffness(self, r_i, r_j):
+    def stiffness(self, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.ndarray, ...]:
         """Stiffnesses of contacts between beads of radii ``r_i``, ``r_j`` (m).
 
         Returns
@@ -93,7 +93,7 @@ class LinearContact(ContactLaw):
         object.__setattr__(self, "g_b", check_nonnegative("g_b", self.g_b))
         object.__setattr__(self, "g_t", check_nonnegative("g_t", self.g_t))
 
-    def stiffness(self, r_i, r_j):
+    def stiffness(self, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.ndarray, ...]:
         shape = np.broadcast(np.asarray(r_i), np.asarray(r_j)).shape
         return tuple(np.full(shape, v) for v in (self.k_n, self.k_s, self.g_b, self.g_t))
 
@@ -212,7 +212,7 @@ class HertzMindlin(ContactLaw):
         return k_n, self.shear_ratio * k_n, np.full_like(k_n, self.g_b), np.full_like(k_n, self.g_t)
 
     @staticmethod
-    def effective_radius(r_i, r_j):
+    def effective_radius(r_i: ArrayLike, r_j: ArrayLike) -> np.ndarray:
         """``R* = r_i r_j / (r_i + r_j)`` in m."""
         r_i, r_j = np.asarray(r_i, float), np.asarray(r_j, float)
         return r_i * r_j / (r_i + r_j)

@@ -254,7 +254,9 @@ class GranularCrystal:
         :func:`granphon.dynamics.DynamicalMatrix.modes`."""
         return self.dynamics.modes(k, direction=direction)
 
-    def band_structure(self, path="auto", npoints: int = 200, **kwargs) -> BandStructure:
+    def band_structure(
+        self, path: str | Sequence | object = "auto", npoints: int = 200, **kwargs: object
+    ) -> BandStructure:
         """Band structure along a k-path; see :func:`granphon.bands.band_structure`."""
         from .bands import band_structure
 

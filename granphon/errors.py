@@ -57,7 +57,7 @@ def _as_float(name: str, value) -> float:
     return out
 
 
-def check_positive(name: str, value) -> float:
+def check_positive(name: str, value: object) -> float:
     """``value`` as a float, or a :class:`GranphonError` unless it is finite and > 0.
     ``name`` should carry the SI unit, e.g. ``"diameter (m)"``."""
     out = _as_float(name, value)
@@ -66,7 +66,7 @@ def check_positive(name: str, value) -> float:
     return out
 
 
-def check_nonnegative(name: str, value) -> float:
+def check_nonnegative(name: str, value: object) -> float:
     """``value`` as a float, or a :class:`GranphonError` unless it is finite and >= 0."""
     out = _as_float(name, value)
     if out < 0:
@@ -74,7 +74,7 @@ def check_nonnegative(name: str, value) -> float:
     return out
 
 
-def check_int(name: str, value, minimum: int) -> int:
+def check_int(name: str, value: object, minimum: int) -> int:
     """``value`` as an int, or a :class:`GranphonError` unless it is an integer >= minimum."""
     try:
         out = int(value)
