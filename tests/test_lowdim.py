@@ -256,3 +256,41 @@ def test_frictional_square_layer_warns_of_flexure_and_rolling_resistance_lifts_i
         crystal = gp.GranularCrystal(atoms, law)
     omega = crystal.omega(np.array([300.0, 700.0, 0.0]))
     assert omega.min() > 1e-3 * omega.max()
+
+
+# --- the command line ---------------------------------------------------------------------
+def test_cli_bands_of_a_monolayer_on_a_substrate_matches_the_api(tmp_path):
+    """`granphon bands monolayer --substrate rigid --data x.csv`: the CSV's Gamma
+    frequencies equal the API's crystal with a wall one radius under the layer."""
+    import csv
+
+    from granphon.cli import main
+
+    out, data = tmp_path / "m.png", tmp_path / "m.csv"
+    code = main(["bands", "monolayer", "--substrate", "rigid", "--out", str(out),
+                 "--data", str(data), "--points", "40"])  # fmt: skip
+    assert code == 0 and out.stat().st_size > 0
+    rows = [r for r in csv.reader(open(data)) if r and not r[0].startswith("#")]
+    header = next(i for i, r in enumerate(rows) if any(c.startswith("omega") for c in r))
+    columns = [i for i, c in enumerate(rows[header]) if c.endswith("rad_per_s") and "omega" in c]
+    first = np.array([float(rows[header + 1][i]) for i in columns])
+    law = gp.HertzMindlin(69e9, 0.3, 2e-3)
+    crystal = gp.GranularCrystal(
+        monolayer("triangular", A, RHO), law, walls=[Wall((0, 0, -A / 2), (0, 0, 1))]
+    )
+    expected = np.sort(crystal.omega(np.zeros(3)))
+    np.testing.assert_allclose(np.sort(first), expected, rtol=1e-9, atol=1e-6 * expected.max())
+
+
+def test_cli_slab_and_bad_substrates(tmp_path, capsys):
+    from granphon.cli import main
+
+    out = str(tmp_path / "s.png")
+    assert main(["bands", "slab", "--miller", "0,0,1", "--layers", "6", "--out", out]) == 0
+    out = str(tmp_path / "never-written.png")
+    assert main(["bands", "fcc", "--substrate", "rigid", "--out", out]) == 2
+    assert "monolayer or a slab" in capsys.readouterr().err
+    assert main(["bands", "monolayer", "--substrate-k-n", "1e5", "--out", out]) == 2
+    assert "--substrate rigid" in capsys.readouterr().err
+    assert main(["bands", "slab", "--miller", "0,0,0", "--out", out]) == 2
+    assert "miller" in capsys.readouterr().err

@@ -15,6 +15,7 @@ from .common import (
     crystal_from_args,
     model_names,
 )
+from .crystal import add_boundary_arguments
 
 if TYPE_CHECKING:
     from ..bands import BandStructure
@@ -35,6 +36,7 @@ class Command:
     @staticmethod
     def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
+        add_boundary_arguments(parser)
         p = parser.add_argument_group("path and output")
         p.add_argument(
             "--path",

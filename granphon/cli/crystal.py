@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..contacts import ContactLaw, HertzMindlin, LinearContact
 from ..errors import GranphonError
@@ -27,6 +28,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "RelativeResistance",
+    "add_boundary_arguments",
+    "substrate_walls",
     "packing_from_args",
     "contact_law_from_args",
     "crystal_from_args",
@@ -55,6 +58,74 @@ class RelativeResistance(ContactLaw):
             g_t = self.g_t_rel * k_s * a2
         return k_n, k_s, g_b, g_t
 
+    def wall_stiffness(self, r_i: ArrayLike) -> tuple[np.ndarray, ...]:
+        """On a flat: the law's own wall stiffness, rolling/twisting relative to it with
+        ``a = 2 r_i`` (the bead diameter)."""
+        k_n, k_s, g_b, g_t = (np.asarray(v, float) for v in self.law.wall_stiffness(r_i))
+        a2 = (2 * np.asarray(r_i, float)) ** 2
+        if self.g_b_rel is not None:
+            g_b = self.g_b_rel * k_n * a2
+        if self.g_t_rel is not None:
+            g_t = self.g_t_rel * k_s * a2
+        return k_n, k_s, g_b, g_t
+
+
+@dataclass(frozen=True)
+class _ScaledWall(ContactLaw):
+    """A wall law: ``factor`` times ``law``'s stiffness on a flat (``--substrate-rel``)."""
+
+    law: ContactLaw
+    factor: float
+
+    def stiffness(self, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.ndarray, ...]:
+        return tuple(self.factor * np.asarray(v, float) for v in self.law.stiffness(r_i, r_j))
+
+    def wall_stiffness(self, r_i: ArrayLike) -> tuple[np.ndarray, ...]:
+        return tuple(self.factor * np.asarray(v, float) for v in self.law.wall_stiffness(r_i))
+
+
+#: Packings of the ``lattice`` argument that :mod:`granphon.lowdim` builds.
+LOW_DIMENSIONAL = ("monolayer", "chain", "slab")
+
+
+def add_boundary_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of the low-dimensional packings (``monolayer``, ``chain``, ``slab``) and
+    of a rigid substrate under the bottom layer."""
+    from ..lowdim import MONOLAYERS
+
+    g = parser.add_argument_group(
+        "monolayers, chains, slabs and substrates",
+        "lattice 'monolayer', 'chain' or 'slab' (granphon.build.monolayer/chain/slab), "
+        "periodic in-plane and free normal to it",
+    )
+    g.add_argument("--kind", default="triangular", choices=list(MONOLAYERS), help="monolayer")
+    g.add_argument("--bulk", default="fcc", help="slab: the 3D lattice it is cut from")
+    g.add_argument(
+        "--miller",
+        default="0,0,1",
+        help="slab: Miller indices h,k,l of the surface, in the conventional cell",
+    )
+    g.add_argument("--layers", type=int, default=10, help="slab: number of lattice planes")
+    g.add_argument(
+        "--substrate",
+        default="none",
+        choices=["none", "rigid"],
+        help="a rigid wall touching the bottom layer of a monolayer or slab",
+    )
+    g.add_argument(
+        "--substrate-k-n",
+        type=float,
+        default=None,
+        help="bead-substrate normal stiffness (N/m); k_s from the material's shear ratio; "
+        "default: the bead law on a flat of the same material (R* = r)",
+    )
+    g.add_argument(
+        "--substrate-rel",
+        type=float,
+        default=None,
+        help="bead-substrate stiffness relative to the bead law on a flat (dimensionless)",
+    )
+
 
 def _looks_like_file(name: str) -> bool:
     return bool(os.path.splitext(name)[1]) or os.sep in name or "/" in name
@@ -72,6 +143,8 @@ def packing_from_args(args: argparse.Namespace) -> Atoms:
         raise GranphonError(
             f"--orientation applies to the built-in fcc lattice only, not to {name!r}: drop it"
         )
+    if name.lower() in LOW_DIMENSIONAL:
+        return _low_dimensional(name.lower(), args)
     if name.lower() in LATTICES:
         kwargs = {"orientation": orientation or "layers"} if name.lower() == "fcc" else {}
         return lattice(name, args.diameter, args.density, **kwargs)
@@ -81,6 +154,55 @@ def packing_from_args(args: argparse.Namespace) -> Atoms:
         f"unknown lattice {name!r}: choose one of {', '.join(LATTICES)}, or give the path "
         "of a structure file (any format ase.io.read reads: .extxyz, .cif, POSCAR, ...)"
     )
+
+
+def _low_dimensional(name: str, args: argparse.Namespace) -> Atoms:
+    from ..build import lattice
+    from ..lowdim import chain, monolayer, slab
+    from ..spacegroup import read_components
+
+    if name == "monolayer":
+        return monolayer(getattr(args, "kind", "triangular"), args.diameter, args.density)
+    if name == "chain":
+        return chain(args.diameter, args.density)
+    bulk = lattice(getattr(args, "bulk", "fcc"), args.diameter, args.density)
+    miller = read_components(getattr(args, "miller", "0,0,1"))
+    return slab(bulk, miller, getattr(args, "layers", 10))
+
+
+def substrate_walls(atoms: Atoms, args: argparse.Namespace, law: ContactLaw) -> list:
+    """The walls of ``--substrate``: none, or a rigid wall touching the bottom layer of a
+    2D-periodic packing (its plane one radius below the lowest bead centres)."""
+    from ..walls import Wall
+
+    if getattr(args, "substrate", "none") == "none":
+        for opt in ("substrate_k_n", "substrate_rel"):
+            if getattr(args, opt, None) is not None:
+                raise GranphonError(f"--{opt.replace('_', '-')} needs --substrate rigid")
+        return []
+    if sum(atoms.pbc) != 2:
+        raise GranphonError(
+            "--substrate needs a monolayer or a slab (periodic in two directions): use "
+            "'monolayer' or 'slab' as the lattice, or a 2D-periodic structure file"
+        )
+    if args.substrate_k_n is not None and args.substrate_rel is not None:
+        raise GranphonError("give either --substrate-k-n (N/m) or --substrate-rel, not both")
+    a1, a2 = np.asarray(atoms.cell)[atoms.pbc]
+    normal = np.cross(a1, a2)
+    normal = normal / np.linalg.norm(normal)
+    height = atoms.positions @ normal
+    bottom = int(np.argmin(height))
+    radius = float(atoms.arrays["diameter"][bottom]) / 2
+    point = atoms.positions[bottom] - radius * normal
+    wall_law = None
+    if args.substrate_k_n is not None:
+        hertz = HertzMindlin(args.young, args.poisson, args.static_force)
+        wall_law = LinearContact(args.substrate_k_n, hertz.shear_ratio * args.substrate_k_n)
+    elif args.substrate_rel is not None:
+        if not args.substrate_rel > 0:
+            raise GranphonError(f"--substrate-rel must be positive, got {args.substrate_rel!r}")
+        wall_law = _ScaledWall(law, float(args.substrate_rel))
+    return [Wall(point, normal, contact=wall_law)]
 
 
 def contact_law_from_args(args: argparse.Namespace) -> ContactLaw:
@@ -112,8 +234,9 @@ def crystal_from_args(args: argparse.Namespace) -> GranularCrystal:
 
     law = contact_law_from_args(args)
     atoms = packing_from_args(args)
+    walls = substrate_walls(atoms, args, law)
     try:
-        return GranularCrystal(atoms, law, tolerance=args.tolerance)
+        return GranularCrystal(atoms, law, tolerance=args.tolerance, walls=walls)
     except GranphonError as exc:
         if "touch no other bead" not in str(exc) or str(args.lattice).lower() in LATTICES:
             raise
