@@ -131,7 +131,7 @@ class DensityOfStates:
 def mesh_kpoints(crystal: GranularCrystal, mesh: int | ArrayLike) -> np.ndarray:
     """All points of the Gamma-centred mesh as Cartesian wave vectors (N, 3), rad/m
     (fractional coordinates ``i / n`` in ``[-1/2, 1/2)``)."""
-    mesh = as_mesh(mesh)
+    mesh = as_mesh(mesh, crystal.pbc)
     grid = np.stack(np.meshgrid(*[np.arange(n) for n in mesh], indexing="ij"), -1).reshape(-1, 3)
     return grid_kpoints(crystal, grid, mesh)
 
@@ -223,7 +223,7 @@ def density_of_states(
     """
     if method not in ("gaussian", "histogram"):
         raise GranphonError(f"unknown DOS method {method!r}: use 'gaussian' or 'histogram'")
-    mesh = as_mesh(mesh)
+    mesh = as_mesh(mesh, crystal.pbc)
     npoints = check_int("npoints", npoints, 10)
     if symmetry:
         k, weights = irreducible_mesh(crystal, mesh)

@@ -318,7 +318,7 @@ def long_wave_branches(
 
     require_crystal(crystal, "long_wave_branches")
     direction, described = resolve_direction(crystal.atoms, direction, miller)
-    n = _unit(direction)
+    n = crystal.check_wave_vectors(_unit(direction))
     tensor = long_wave_tensor(crystal, tolerance)
     lam, vec = eig_long_wave(tensor, n[None])
     pol = tensor.basis @ vec[0]

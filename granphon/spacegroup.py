@@ -178,13 +178,16 @@ def symmetry(atoms: Atoms, tolerance: float = 1e-4) -> SymmetryReport:
     )
 
 
-def as_mesh(mesh: int | ArrayLike) -> tuple[int, int, int]:
+def as_mesh(mesh: int | ArrayLike, pbc: ArrayLike = (True, True, True)) -> tuple[int, int, int]:
     """A k-mesh ``(n1, n2, n3)`` (points along each reciprocal vector) from one integer
-    or three, or a :class:`GranphonError`."""
+    or three, or a :class:`GranphonError`.  Along non-periodic cell vectors (``pbc``
+    False: a monolayer's normal) the mesh has one point: one integer ``n`` gives
+    ``(n, n, 1)`` for a monolayer, and more points there are refused."""
+    pbc = np.asarray(pbc, bool)
     try:
         arr = np.asarray(mesh)
         if arr.ndim == 0:
-            arr = np.full(3, arr)
+            arr = np.where(pbc, arr, 1)
         if arr.shape != (3,) or not np.all(arr == np.round(arr)):
             raise ValueError
         arr = arr.astype(int)
@@ -195,6 +198,12 @@ def as_mesh(mesh: int | ArrayLike) -> tuple[int, int, int]:
         ) from None
     if np.any(arr < 1):
         raise GranphonError(f"mesh numbers must be at least 1, got {arr.tolist()}")
+    if np.any(arr[~pbc] != 1):
+        raise GranphonError(
+            f"mesh {arr.tolist()} has more than one point along a non-periodic direction "
+            f"(pbc = {pbc.tolist()}): wave vectors have no component there; give 1, e.g. "
+            f"{np.where(pbc, arr, 1).tolist()}"
+        )
     return tuple(int(x) for x in arr)
 
 
@@ -229,7 +238,7 @@ def irreducible_mesh(
     """
     import spglib
 
-    mesh = as_mesh(mesh)
+    mesh = as_mesh(mesh, crystal.pbc)
     cell = spglib_cell(crystal.atoms)
     symprec = _tolerance("symprec", symprec)
     mapping, grid = _call_spglib(

@@ -184,6 +184,7 @@ def _acoustic(crystal: GranularCrystal, directions: np.ndarray):
     """Long-wave limit along unit ``directions`` (N, 3) on every zero mode of ``D(0)``:
     speeds (N, n0) ascending, mass-weighted polarisations (N, 6n, n0) (columns),
     group velocities (N, n0, 3) [direction, branch, component]."""
+    crystal.check_wave_vectors(directions)  # in the periodic span (monolayers, chains)
     tensor = long_wave_tensor(crystal)
     lam, vec = eig_long_wave(tensor, directions)
     c = np.sqrt(lam)

@@ -294,3 +294,28 @@ def test_cli_slab_and_bad_substrates(tmp_path, capsys):
     assert "--substrate rigid" in capsys.readouterr().err
     assert main(["bands", "slab", "--miller", "0,0,0", "--out", out]) == 2
     assert "miller" in capsys.readouterr().err
+
+
+def test_dos_velocities_and_phonopy_of_a_monolayer():
+    """DOS on an (n, n, 1) mesh integrates to 6n; an out-of-plane mesh or direction is
+    refused; phonopy (the layer's cell with its height as a period, no contact across
+    it) reproduces omega at in-plane q."""
+    from granphon.io.phonopy import k_to_q
+    from granphon.velocity import sound_speeds
+
+    crystal = gp.GranularCrystal(monolayer("triangular", A, RHO), PAPER_LAW)
+    dos = crystal.density_of_states(8)
+    np.testing.assert_allclose(dos.integral(), 6.0, rtol=1e-6)
+    with pytest.raises(gp.GranphonError, match="non-periodic direction"):
+        crystal.density_of_states((8, 8, 8))
+    with pytest.raises(gp.GranphonError, match="periodic directions"):
+        sound_speeds(crystal, (0, 0, 1))
+    speeds = sound_speeds(crystal, (1, 0, 0))
+    q = 1e-3 / A
+    slope = np.sort(crystal.omega([q, 0, 0]))[:3] / q
+    np.testing.assert_allclose(speeds[1:], slope[1:], rtol=1e-5)  # flexural: zero slope
+    ph = crystal.to_phonopy()
+    k = np.array([[400.0, -700.0, 0.0]])
+    ph.run_qpoints(k_to_q(ph, k))
+    f = np.sort(ph.get_qpoints_dict()["frequencies"][0]) * 2 * np.pi
+    np.testing.assert_allclose(f, np.sort(crystal.omega(k)[0]), rtol=1e-12, atol=1e-9 * f.max())
