@@ -17,6 +17,7 @@ import numpy as np
 import yaml
 
 from ..errors import GranphonError
+from ..units import CYCLIC_UNITS, frequency_factor
 from . import check_output_path
 from .pseudo import pseudo_atom_arrays
 
@@ -28,8 +29,6 @@ if TYPE_CHECKING:
 BandStructure = Any
 
 __all__ = ["write_band_yaml", "read_band_yaml"]
-
-_FREQ_UNITS = {"Hz": 1.0 / (2 * np.pi), "kHz": 1e-3 / (2 * np.pi), "THz": 1e-12 / (2 * np.pi)}
 
 
 def _segments(bs: BandStructure) -> list[tuple[np.ndarray, str, str]]:
@@ -91,8 +90,7 @@ def _vector_lines(key: str, vectors: np.ndarray, names, fmt: str) -> list[str]:
 
 def _check_request(bs: BandStructure, unit: str, crystal: GranularCrystal | None) -> np.ndarray:
     """Validate the band structure and unit; return the cell (3, 3) in m."""
-    if unit not in _FREQ_UNITS:
-        raise GranphonError(f"unknown frequency unit {unit!r}: use one of {', '.join(_FREQ_UNITS)}")
+    frequency_factor(unit, CYCLIC_UNITS)  # validates: band.yaml holds cyclic frequencies
     for attr in ("kpts", "distance", "ticks", "tick_labels", "omega"):
         if not hasattr(bs, attr):
             raise GranphonError(
@@ -221,7 +219,7 @@ def write_band_yaml(
                 "this band structure carries no eigenvectors: pass eigenvectors=False"
             )
         vecs = np.asarray(vecs)
-    freq = np.asarray(bs.omega, float) * _FREQ_UNITS[unit]
+    freq = np.asarray(bs.omega, float) * frequency_factor(unit, CYCLIC_UNITS)
     frac = np.asarray(bs.kpts, float) @ cell.T / (2 * np.pi)
     dist = np.asarray(bs.distance, float) / (2 * np.pi)
     segs = _segments(bs)
