@@ -152,10 +152,9 @@ class HertzMindlin(ContactLaw):
         and, for Mindlin's no-slip shear stiffness ``k_s = 8 G* a`` (``k_n = 2 E* a``,
         ``a`` the contact radius), ``1/G* = (2 - nu_1)/G_1 + (2 - nu_2)/G_2`` with
         ``G = E / (2 (1 + nu))``; so ``k_s / k_n = 4 G* / E*``, which is
-        ``2 (1 - nu)/(2 - nu)`` for one material.
-
-    For a wall (:mod:`granphon.walls`) the partner is a flat, ``R* = r_i``
-    (:meth:`wall_stiffness`).
+        ``2 (1 - nu)/(2 - nu)`` for one material.  For a wall
+        (:mod:`granphon.walls`) the partner is a flat, ``R* = r_i``
+        (:meth:`wall_stiffness`).
     """
 
     young: float
