@@ -11,12 +11,16 @@ A and a B layer), 200 layers, 3200 beads, periodic in all directions.
 Bead ``I`` of the supercell is ``(cell, b)`` with ``I = cell * n_basis + b``; cells
 are ordered by (plane, in-plane index 1, in-plane index 2), so layers are
 contiguous for one-bead lattices.
+
+A slab (``pbc = (True, True, False)``) propagates in its plane: its free cell vector
+is ``m2``, with cross section 1 and no periodicity (:attr:`LayeredSupercell.pbc`).
+Walls act through the crystal's on-site blocks, which the kernels read.
 """
 
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -95,11 +99,32 @@ def _in_plane_basis(cell: np.ndarray, hkl: np.ndarray):
     return m1, m2, m3
 
 
-def _stacking_vector(cell: np.ndarray, hkl: np.ndarray, m3: np.ndarray):
-    """Shortest lattice vector normal to the planes (rectangular box), else m3."""
+def _free_in_plane_basis(cell: np.ndarray, hkl: np.ndarray, free: np.ndarray):
+    """:func:`_in_plane_basis` with the free cell vectors ``free`` as ``m2`` (and ``m1``
+    for a chain), ``m3`` without free component."""
+    vecs = _small_vectors()
+    vecs = vecs[np.all(vecs[:, free] == 0, axis=1)]
+    lengths = np.linalg.norm(vecs @ cell, axis=1)
+    vecs = vecs[np.argsort(np.round(lengths / lengths.max(), 9), kind="stable")]
+    unit = np.eye(3, dtype=int)
+    if len(free) == 2:
+        m1, m2 = unit[free[0]], unit[free[1]]
+    else:
+        m2 = unit[free[0]]
+        plane = vecs[vecs @ hkl == 0]
+        m1 = next(v for v in plane if abs(np.cross(v, m2) @ hkl) == hkl @ hkl)
+    if np.array_equal(np.cross(m1, m2), -hkl):
+        m1 = -m1
+    m3 = vecs[vecs @ hkl == 1][0]
+    return m1, m2, m3
+
+
+def _stacking_vector(cell: np.ndarray, hkl: np.ndarray, m3: np.ndarray, free=()):
+    """Shortest lattice vector (no free component) normal to the planes, else m3."""
     G = hkl @ np.linalg.inv(cell).T
     G = G / np.linalg.norm(G)
     vecs = _small_vectors()
+    vecs = vecs[np.all(vecs[:, list(free)] == 0, axis=1)]
     cart = vecs @ cell
     cross = np.linalg.norm(np.cross(cart, G), axis=1) / np.linalg.norm(cart, axis=1)
     ok = (cross < 1e-9) & (vecs @ hkl > 0)
@@ -148,6 +173,8 @@ class LayeredSupercell:
     kpoints : ndarray (n_cells, 3)
         The Bloch wave vectors (rad/m) the supercell folds onto Gamma: its normal modes
         are the crystal's modes at these wave vectors.
+    pbc : ndarray (3,) bool
+        Periodicity of the rows of ``cell`` (False along a slab's normal).
     """
 
     crystal: GranularCrystal
@@ -165,6 +192,7 @@ class LayeredSupercell:
     neighbours: list
     contact_ids: list
     kpoints: np.ndarray
+    pbc: np.ndarray = field(default_factory=lambda: np.ones(3, bool))
 
     @property
     def n_beads(self) -> int:
@@ -189,10 +217,11 @@ class LayeredSupercell:
 
     def to_atoms(self) -> Atoms:
         """The supercell as a packing (:class:`ase.Atoms`, positions in m), e.g. to build
-        an independent :class:`~granphon.GranularCrystal` of it."""
+        an independent :class:`~granphon.GranularCrystal` of it (with the crystal's
+        ``walls`` for a walled packing)."""
         from ase import Atoms
 
-        atoms = Atoms("X" * self.n_beads, positions=self.positions, cell=self.cell, pbc=True)
+        atoms = Atoms("X" * self.n_beads, positions=self.positions, cell=self.cell, pbc=self.pbc)
         for name in ("diameter", "density"):
             atoms.set_array(name, self.crystal.atoms.arrays[name][self.basis])
         return atoms
@@ -241,10 +270,19 @@ class _Stacking:
 def _stacking(crystal: GranularCrystal, d: np.ndarray) -> _Stacking:
     """The planes, in-plane basis, stacking vector and sub-layers along ``d``."""
     A = crystal.cell
+    free = np.flatnonzero(~crystal.pbc)
     hkl = _miller(A, d)
-    m1, m2, m3 = _in_plane_basis(A, hkl)
-    Mm = np.array([m1, m2, m3])
-    stack = np.rint(_stacking_vector(A, hkl, m3) @ np.linalg.inv(Mm)).astype(int)
+    if len(free) == 3 or np.any(hkl[free] != 0):
+        raise GranphonError(
+            f"direction {d.round(6).tolist()} is not normal to the free cell vectors "
+            f"{free.tolist()} of this {crystal.dimension}D-periodic packing: the layers "
+            "must contain the non-periodic axes; propagate along a periodic direction "
+            "(e.g. a slab's in-plane cell vector, granphon.build.slab)"
+        )
+    basis = _free_in_plane_basis(A, hkl, free) if len(free) else _in_plane_basis(A, hkl)
+    m3 = basis[2]
+    Mm = np.array(basis)
+    stack = np.rint(_stacking_vector(A, hkl, m3, free) @ np.linalg.inv(Mm)).astype(int)
     G = hkl @ crystal.reciprocal_cell
     # sub-layers of the basis within one primitive plane
     s_b = crystal.atoms.get_positions() @ G / (2 * np.pi)
@@ -293,6 +331,22 @@ def _neighbour_tables(
         neighbours.append(nb)
         contact_ids.append(ids)
     return neighbours, contact_ids
+
+
+def _check_free_cross_section(
+    crystal: GranularCrystal, st: _Stacking, cross_section: tuple[int, int]
+) -> tuple[bool, bool]:
+    """Periodicity of ``m1, m2``; a GranphonError if a free one is repeated."""
+    free = ~crystal.pbc
+    periodic = tuple(not bool(np.any(free & (st.basis[i] != 0))) for i in range(2))
+    if any(not p and c != 1 for p, c in zip(periodic, cross_section, strict=True)):
+        fix = tuple(c if p else 1 for p, c in zip(periodic, cross_section, strict=True))
+        raise GranphonError(
+            f"cross_section = {tuple(cross_section)} repeats the packing along its free "
+            f"(non-periodic) axis: for this {crystal.dimension}D-periodic packing the "
+            f"cross section along it must be 1, e.g. cross_section = {fix}"
+        )
+    return periodic
 
 
 def _folded_kpoints(A: np.ndarray, st: _Stacking, box: tuple[int, int, int]) -> np.ndarray:
@@ -359,6 +413,7 @@ def layered_supercell(
             f"stacking repeats every {st.period} layers, so n_layers must be a multiple of "
             f"{st.period} (e.g. {st.period * max(1, round(n_layers / st.period))})"
         )
+    periodic = _check_free_cross_section(crystal, st, (c1, c2))
     A = crystal.cell
     P = n_layers // st.per_plane  # primitive planes in the box
     box = (c1, c2, P)
@@ -390,4 +445,5 @@ def layered_supercell(
         neighbours=neighbours,
         contact_ids=contact_ids,
         kpoints=_folded_kpoints(A, st, box),
+        pbc=np.array([*periodic, True]),
     )
