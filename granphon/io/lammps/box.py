@@ -4,7 +4,11 @@ The box is the layered supercell of granphon's own simulation
 (:func:`granphon.simulate.layered_supercell`, layers normal to a box axis), scaled by
 ``1 - precompression`` so that every granphon contact overlaps; layer ``l`` is
 centred at ``(l + 1/2) spacing`` along the axis, in the middle of its ``bin/1d``
-chunk.
+chunk.  Along a free axis of the supercell (a slab's normal) the box is not periodic
+(``boundary f``): the beads sit one diameter inside it, and the rigid walls are planes
+normal to that axis.  The pre-compressed beads of a slab are not in static equilibrium
+(its surfaces are pushed outwards); :func:`static_forces` gives the forces that the
+input script cancels with constant external forces (``fix addforce``).
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from .coefficients import bead_types, lammps_number
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-__all__ = ["LammpsBox", "resolve_axis", "lammps_box", "write_data_file"]
+__all__ = ["LammpsBox", "resolve_axis", "lammps_box", "static_forces", "write_data_file"]
 
 
 @dataclass(frozen=True)
@@ -44,6 +48,11 @@ class LammpsBox:
         m and kg/m^3.
     layer_spacing : float
         Pre-compressed layer spacing, m.
+    boundary : str
+        LAMMPS ``boundary`` (``"p p p"``; ``f`` along a free axis).
+    walls : tuple of (int, str, float)
+        Per wall of the crystal: box axis of its normal, ``"lo"`` (normal along +axis)
+        or ``"hi"``, and the plane's coordinate in the box, m.
     """
 
     supercell: LayeredSupercell
@@ -53,6 +62,8 @@ class LammpsBox:
     diameter: np.ndarray
     density: np.ndarray
     layer_spacing: float
+    boundary: str = "p p p"
+    walls: tuple = ()
 
 
 def resolve_axis(direction: str | ArrayLike) -> int:
@@ -110,6 +121,42 @@ def _check_contacts_close(crystal: GranularCrystal, precompression: float) -> No
         )
 
 
+def _box_wall(wall, index: int, shrink: float, shift: np.ndarray, periodic: np.ndarray):
+    """``(axis, side, coordinate)`` of a granphon wall in the box, or a GranphonError
+    for a wall LAMMPS's ``fix wall/gran`` cannot represent."""
+    axis = int(np.argmax(np.abs(wall.normal)))
+    if abs(wall.normal[axis]) < 1 - 1e-12 or periodic[axis]:
+        raise GranphonError(
+            f"wall {index} (normal {np.round(wall.normal, 6).tolist()}) is not a plane normal "
+            "to the free (non-periodic) box axis: LAMMPS's fix wall/gran has only xplane, "
+            "yplane and zplane walls, and none along a periodic axis; use walls normal to "
+            "the slab (e.g. granphon.Wall((0, 0, -r), (0, 0, 1)) under a granphon.build.slab)"
+        )
+    side = "lo" if wall.normal[axis] > 0 else "hi"
+    return axis, side, float(wall.point[axis] * shrink + shift[axis])
+
+
+def static_forces(crystal: GranularCrystal, precompression: float) -> np.ndarray:
+    """Force (N) on each basis bead, shape (n_basis, 3), of the pre-compressed packing
+    under LAMMPS's ``hooke`` normal force ``k_n * overlap`` (bead-bead and bead-wall);
+    zero in a periodic bulk crystal, outward on a slab's surfaces."""
+    shrink = 1.0 - precompression
+    c = crystal.contacts
+    length = np.linalg.norm(c.vector, axis=1)
+    overlap = c.r_i + c.r_j - length * shrink
+    force = np.zeros((crystal.n_beads, 3))
+    np.add.at(force, c.i, -(c.k_n * overlap)[:, None] * c.vector / length[:, None])
+    wc = crystal.wall_contacts
+    pos = crystal.atoms.get_positions()
+    for e in range(len(wc)):
+        wall = crystal.walls[wc.wall[e]]
+        gap = wc.r_i[e] - wall.distance(pos[wc.bead[e]]) * shrink
+        force[wc.bead[e]] -= wc.k_n[e] * gap * wc.normal[e]
+    scale = np.max(np.abs(c.k_n * overlap), initial=0.0)
+    force[np.abs(force) < 1e-9 * scale] = 0.0
+    return force
+
+
 def lammps_box(
     crystal: GranularCrystal,
     n_layers: int,
@@ -153,6 +200,15 @@ def lammps_box(
             f"{'xyz'[axis]}: the per-layer bins would mix layers"
         )
     pos[:, axis] += spacing / 2 - offset
+    shift, periodic = np.zeros(3), np.ones(3, bool)
+    for row in np.flatnonzero(~np.asarray(sc.pbc)):
+        free = int(np.argmax(np.abs(sc.cell[row])))
+        d_max = float(np.max(atoms.arrays["diameter"]))
+        shift[free] = d_max - pos[:, free].min()
+        box[free] = np.ptp(pos[:, free]) + 2 * d_max
+        periodic[free] = False
+    pos += shift
+    walls = tuple(_box_wall(w, i, shrink, shift, periodic) for i, w in enumerate(crystal.walls))
     return LammpsBox(
         supercell=sc,
         axis=axis,
@@ -161,6 +217,8 @@ def lammps_box(
         diameter=atoms.arrays["diameter"],
         density=atoms.arrays["density"],
         layer_spacing=float(spacing),
+        boundary=" ".join("p" if p else "f" for p in periodic),
+        walls=walls,
     )
 
 

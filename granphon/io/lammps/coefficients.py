@@ -11,6 +11,11 @@ linear_history / sds sub-models; paper, eqs. ``eqforce``, ``eqmoment``)::
     (no dissipation)                 damping velocity   (with eta_n = 0)
 
 with ``R_eff = r_i r_j / (r_i + r_j)`` and ``mu`` = :data:`NO_SLIP_FRICTION`.
+
+A rigid wall (:mod:`granphon.walls`) maps onto ``fix wall/gran granular`` with the same
+sub-models: LAMMPS's flat wall has ``radj = 0``, hence ``R_eff = r_i``, the contact
+point at ``r_i`` from the centre and the slip ``v_t - r_i w_i x n`` (granular_model.cpp,
+fix_wall_gran.cpp), exactly granphon's bead-wall kinematics, so ``k_roll = g_b / r_i^2``.
 """
 
 from __future__ import annotations
@@ -26,7 +31,13 @@ from ...errors import GranphonError
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-__all__ = ["NO_SLIP_FRICTION", "GranularCoefficients", "granular_coefficients", "lammps_number"]
+__all__ = [
+    "NO_SLIP_FRICTION",
+    "GranularCoefficients",
+    "granular_coefficients",
+    "wall_coefficients",
+    "lammps_number",
+]
 
 #: Friction coefficient written for sliding, rolling and twisting: the Coulomb
 #: limits ``mu F_n`` are then many orders of magnitude above any elastic force of a
@@ -79,18 +90,20 @@ class GranularCoefficients:
 
     @property
     def effective_radius(self) -> float:
-        """``R_eff = r_i r_j / (r_i + r_j)`` in m (LAMMPS's ``Reff``)."""
+        """``R_eff = r_i r_j / (r_i + r_j)`` in m (LAMMPS's ``Reff``; ``r_i`` on a wall)."""
         r_i, r_j = self.diameter_i / 2, self.diameter_j / 2
-        return r_i * r_j / (r_i + r_j)
+        return r_i if np.isinf(r_j) else r_i * r_j / (r_i + r_j)
 
     def pair_coeff(self) -> str:
         """The LAMMPS ``pair_coeff`` line (zero damping, no-slip friction)."""
+        return f"pair_coeff {self.type_i} {self.type_j} {self.model_args()}"
+
+    def model_args(self) -> str:
+        """The granular model's arguments (``hooke ... damping velocity``), as in
+        ``pair_coeff`` and ``fix wall/gran granular``."""
         num = lammps_number
         mu = num(self.friction)
-        line = (
-            f"pair_coeff {self.type_i} {self.type_j} hooke {num(self.k_n)} 0.0 "
-            f"tangential linear_history {num(self.k_t)} 0.0 {mu}"
-        )
+        line = f"hooke {num(self.k_n)} 0.0 tangential linear_history {num(self.k_t)} 0.0 {mu}"
         if self.k_roll > 0:
             line += f" rolling sds {num(self.k_roll)} 0.0 {mu}"
         if self.k_twist > 0:
@@ -168,3 +181,31 @@ def granular_coefficients(crystal: GranularCrystal) -> list[GranularCoefficients
                 )
             )
     return out
+
+
+def wall_coefficients(crystal: GranularCrystal) -> list[tuple[int, GranularCoefficients]]:
+    """``(wall index, coefficients)`` of every wall and bead type it touches: the
+    bead-wall stiffnesses of ``crystal.wall_contacts`` with ``R_eff = r_i`` (a flat
+    LAMMPS wall), ``type_i = type_j`` the bead's type and ``diameter_j = inf``."""
+    check_crystal(crystal)
+    types, _ = bead_types(crystal.atoms.arrays["diameter"])
+    wc = crystal.wall_contacts
+    out = {}
+    for c in range(len(wc)):
+        t = int(types[wc.bead[c]])
+        r = float(wc.r_i[c])
+        coef = GranularCoefficients(
+            t,
+            t,
+            2 * r,
+            float("inf"),
+            k_n=float(wc.k_n[c]),
+            k_t=float(wc.k_s[c]),
+            k_roll=float(wc.g_b[c]) / r**2,
+            k_twist=float(wc.g_t[c]),
+        )
+        if out.setdefault((int(wc.wall[c]), t), coef) != coef:
+            raise GranphonError(  # pragma: no cover - one law per wall, one radius per type
+                f"wall {wc.wall[c]} has unequal contacts with beads of type {t}"
+            )
+    return [(w, coef) for (w, _), coef in sorted(out.items())]

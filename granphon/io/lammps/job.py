@@ -21,12 +21,13 @@ from ...crystal import GranularCrystal
 from ...errors import GranphonError, check_int, check_positive
 from ...simulate import supercell_omega_max
 from .. import check_output_path
-from .box import LammpsBox, lammps_box, resolve_axis, write_data_file
+from .box import LammpsBox, lammps_box, resolve_axis, static_forces, write_data_file
 from .coefficients import (
     GranularCoefficients,
     check_crystal,
     granular_coefficients,
     lammps_number,
+    wall_coefficients,
 )
 from .components import ALONG_X, COMPONENTS, resolve_component
 
@@ -91,6 +92,16 @@ class LammpsJob:
         The supercell's transverse axes ``t1``, ``t2``
         (:attr:`~granphon.simulate.LayeredSupercell.transverse`): with the axis, the
         frame in which the names ``L T T2 R RT`` are resolved (:attr:`frame`).
+    boundary : str
+        LAMMPS ``boundary``: ``"p p p"``, ``f`` along a slab's normal.
+    walls : tuple of (int, str, float)
+        Box axis, side (``"lo"``/``"hi"``) and coordinate (m) of each rigid wall.
+    wall_coefficients : tuple of (int, GranularCoefficients)
+        ``fix wall/gran granular`` data per wall and bead type
+        (:func:`~granphon.io.lammps.coefficients.wall_coefficients`).
+    static_force : tuple of 3-tuples
+        Static force (N) on each basis bead of the pre-compressed packing
+        (:func:`~granphon.io.lammps.box.static_forces`), cancelled by ``fix addforce``.
     """
 
     directory: Path
@@ -106,6 +117,10 @@ class LammpsJob:
     axis: int = 0
     coefficients: tuple[GranularCoefficients, ...] = field(default=(), repr=False)
     transverse: tuple[tuple[float, float, float], ...] = ALONG_X[1:]
+    boundary: str = "p p p"
+    walls: tuple = ()
+    wall_coefficients: tuple = field(default=(), repr=False)
+    static_force: tuple = field(default=(), repr=False)
 
     @property
     def frame(self) -> np.ndarray:
@@ -165,12 +180,14 @@ def input_script(job: LammpsJob, comment: str = "") -> str:
         "units si",
         "atom_style sphere",
         "atom_modify map array",
-        "boundary p p p",
+        f"boundary {job.boundary}",
         "newton on",
         "comm_modify vel yes",
         "read_data ${dir}/" + DATA,
         "pair_style granular",
         *(c.pair_coeff() for c in job.coefficients),
+        *_wall_lines(job),
+        *_balance_lines(job),
         f"neighbor {num(skin)} bin",
         "neigh_modify delay 0 every 1 check yes",
         f"timestep {num(job.timestep)}",
@@ -190,6 +207,39 @@ def input_script(job: LammpsJob, comment: str = "") -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _wall_lines(job: LammpsJob) -> list[str]:
+    """``fix wall/gran granular`` per wall and bead type (one model per fix)."""
+    lines = [
+        f"group walltype{t} type {t}" for t in sorted({c.type_i for _, c in job.wall_coefficients})
+    ]
+    for w, coef in job.wall_coefficients:
+        axis, side, where = job.walls[w]
+        planes = f"{lammps_number(where)} NULL" if side == "lo" else f"NULL {lammps_number(where)}"
+        lines.append(
+            f"fix wall{w}type{coef.type_i} walltype{coef.type_i} wall/gran granular "
+            f"{coef.model_args()} {'xyz'[axis]}plane {planes}"
+        )
+    return lines
+
+
+def _balance_lines(job: LammpsJob) -> list[str]:
+    """Constant forces cancelling the static forces of the pre-compressed packing
+    (atom IDs are ``cell * n_basis + b + 1``)."""
+    force = np.asarray(job.static_force, float).reshape(-1, 3)
+    if not np.any(force):
+        return []
+    n = len(force)
+    lines = []
+    for i, name in enumerate("xyz"):
+        terms = [
+            f"({lammps_number(-f)})" + (f"*(((id-1)%{n})=={b})" if n > 1 else "")
+            for b, f in enumerate(force[:, i])
+            if f != 0
+        ]
+        lines.append(f'variable balance{name} atom "{"+".join(terms) or "0.0"}"')
+    return [*lines, "fix balance all addforce v_balancex v_balancey v_balancez"]
 
 
 def job_metadata(job: LammpsJob, **extra: Any) -> str:
@@ -222,6 +272,11 @@ def read_job(directory: str | Path) -> LammpsJob:
     if isinstance(kw.get("axis"), str):  # files of granphon.lammps gave it by name
         kw["axis"] = "xyz".index(kw["axis"])
     kw["coefficients"] = tuple(GranularCoefficients(**c) for c in kw.get("coefficients", ()))
+    kw["wall_coefficients"] = tuple(
+        (int(w), GranularCoefficients(**c)) for w, c in kw.get("wall_coefficients", ())
+    )
+    kw["walls"] = tuple((int(a), str(side), float(x)) for a, side, x in kw.get("walls", ()))
+    kw["static_force"] = tuple(tuple(float(x) for x in f) for f in kw.get("static_force", ()))
     if "transverse" in kw:
         kw["transverse"] = tuple(tuple(float(x) for x in t) for t in kw["transverse"])
     return LammpsJob(directory=directory, **kw)
@@ -276,6 +331,16 @@ def _kick_amplitude(
     if component.startswith("w"):
         amplitude /= float(np.mean(box.diameter)) / 2
     return amplitude
+
+
+def _walls_and_balance(crystal: GranularCrystal, box: LammpsBox, precompression: float) -> dict:
+    """The job's fields of a slab: boundary, walls, their coefficients, static forces."""
+    return dict(
+        boundary=box.boundary,
+        walls=box.walls,
+        wall_coefficients=tuple(wall_coefficients(crystal)),
+        static_force=tuple(map(tuple, static_forces(crystal, precompression).tolist())),
+    )
 
 
 def write_lammps(
@@ -370,6 +435,7 @@ def write_lammps(
         amplitude=_kick_amplitude(amplitude, component, box, precompression, omega_max),
         coefficients=tuple(granular_coefficients(crystal)),
         transverse=transverse,
+        **_walls_and_balance(crystal, box, precompression),
     )
     write_data_file(directory / DATA, box)
     c1, c2 = box.supercell.cross_section
