@@ -7,6 +7,9 @@
   (figCossdispersion, figcosseratdispersionCOH), ``continuum_enhanced_fcc_x.png``
   (Sec. VII), and beyond the paper ``continuum_models_fcc_path.png``,
   ``continuum_curvature_directions.png``;
+* :mod:`granphon.figures.boundaries` -- beyond the paper, bounded packings
+  (docs/boundaries.md): ``boundaries_monolayer_bands.png``,
+  ``boundaries_substrate_resonances.png``, ``boundaries_fcc001_slab.png``;
 * :mod:`granphon.figures.summary` -- ``summary.md``: cut-off frequencies and
   long-wavelength coefficients, the paper's printed value, granphon's value, status;
 * :func:`make_all` (:mod:`granphon.figures.make`) -- all of them.

@@ -130,16 +130,48 @@ def _merged_ticks(ticks, labels):
     return pos, [tick_text(t) for t in text]
 
 
+def _weights(color_by, color_label, shape) -> np.ndarray | None:
+    """``color_by`` as an array of weights (n_k, n_bands) in [0, 1], or None for a name."""
+    if color_by is None or isinstance(color_by, str):
+        if color_by not in ("character", "label", None):
+            raise GranphonError(
+                f"unknown color_by {color_by!r}: use 'character', 'label', None or an array "
+                "of weights (n_k, n_bands)"
+            )
+        return None
+    try:
+        w = np.asarray(color_by, float)
+    except (TypeError, ValueError):
+        w = np.zeros(0)
+    if w.shape != shape:
+        raise GranphonError(
+            f"color_by weights must have the band structure's shape {shape} (n_k, n_bands), "
+            f"got {np.shape(color_by)}: compute them from its own modes, e.g. "
+            "surface_weight(crystal, bs)"
+        )
+    tol = 1e-9
+    if not np.all(np.isfinite(w)) or w.min() < -tol or w.max() > 1 + tol:
+        raise GranphonError("color_by weights must be finite and in [0, 1]")
+    if not color_label:
+        raise GranphonError(
+            "color_label is required with an array color_by: name the weight for the "
+            "colour bar, e.g. color_label='surface weight (2 outer planes)'"
+        )
+    return np.clip(w, 0.0, 1.0)
+
+
 def plot_bands(
     bs: BandStructure,
     ax: Axes | None = None,
     unit: str = "kHz",
     omega_ref: float | None = None,
-    color_by: str | None = "character",
+    color_by: str | ArrayLike | None = "character",
     linewidth: float = 1.6,
     colorbar: bool = True,
     legend: bool = True,
     color: str = "k",
+    color_label: str | None = None,
+    cmap: str = "viridis",
 ):
     """Draw a :class:`~granphon.bands.BandStructure`.
 
@@ -150,10 +182,18 @@ def plot_bands(
     unit : {"kHz", "Hz", "rad/s", "normalized"}
         Frequency axis (see :func:`frequency_axis`); ``normalized`` uses
         ``omega_ref`` or, by default, ``bs.omega_ref`` (the longitudinal cut-off).
-    color_by : {"character", "label", None}
+    color_by : {"character", "label", None} or array_like (n_k, n_bands)
         ``character`` colours each point by its rotational fraction of the kinetic
         energy (0 = pure translation, 1 = pure rotation); ``label`` by the paper's
-        labels L, TR, RT, R; ``None`` draws plain lines in ``color``.
+        labels L, TR, RT, R; ``None`` draws plain lines in ``color``.  An array gives
+        one weight in [0, 1] per point and band, in the band structure's own (connected)
+        band order, e.g. ``granphon.localisation.surface_weight(crystal, bs)`` (the
+        band structure carries its eigenvectors, so the weights follow the bands).
+    color_label : str, optional
+        Colour-bar label of an array ``color_by`` (required then), e.g.
+        ``"surface weight (2 outer planes)"``.
+    cmap : str
+        Matplotlib colour map of an array ``color_by`` (default ``viridis``).
     legend : bool
         Draw the legend below the axes (:func:`place_legend`): the discrete bands'
         entry (one per label with ``color_by="label"``) and every labelled artist
@@ -173,14 +213,15 @@ def plot_bands(
     x = bs.distance
     # segment i joins point i and i+1, unless there is a jump (equal distance)
     joined = np.diff(x) > 0
-    if color_by not in ("character", "label", None):
-        raise GranphonError(f"unknown color_by {color_by!r}: use 'character', 'label' or None")
-    cmap = plt.get_cmap("coolwarm")
+    weights = _weights(color_by, color_label, y.shape)
+    if weights is not None:
+        color_by = "weights"
+    cmap = plt.get_cmap(cmap if weights is not None else "coolwarm")
     for b in range(y.shape[1]):
         seg = np.stack([np.stack([x[:-1], y[:-1, b]], 1), np.stack([x[1:], y[1:, b]], 1)], 1)
         seg = seg[joined]
-        if color_by == "character":
-            rot = 1.0 - bs.translational[:, b]
+        if color_by in ("character", "weights"):
+            rot = weights[:, b] if weights is not None else 1.0 - bs.translational[:, b]
             c = 0.5 * (rot[:-1] + rot[1:])[joined]
             lc = LineCollection(seg, cmap=cmap, norm=plt.Normalize(0, 1), linewidth=linewidth)
             lc.set_array(c)
@@ -201,18 +242,27 @@ def plot_bands(
         ax.axvline(p, color="0.7", lw=0.8, zorder=0)
     ax.set_xlabel(r"wave vector $\mathbf{k}$ along the path")
     ax.set_ylabel(ylabel)
-    if color_by == "character" and colorbar:
+    if color_by in ("character", "weights") and colorbar:
         sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, 1))
         cb = ax.figure.colorbar(sm, ax=ax, pad=0.02)
-        cb.set_label("rotational fraction of kinetic energy")
+        cb.set_label(
+            color_label if weights is not None else "rotational fraction of kinetic energy"
+        )
+    _legend_entries(ax, bs, color_by, cmap, color, linewidth, color_label)
+    if legend:
+        place_legend(ax)
+    return ax
+
+
+def _legend_entries(ax, bs, color_by, cmap, color, linewidth, color_label) -> None:
+    """The discrete bands' legend entries of :func:`plot_bands`."""
     if color_by == "label":
         for s in ("L", "TR", "RT", "R", "T", "W"):
             if np.any(bs.labels == s):
                 ax.plot([], [], color=LABEL_COLORS[s], lw=2, label=f"discrete, {s} mode")
     elif color_by == "character":
         ax.plot([], [], color=cmap(0.0), lw=2, label="discrete (colour: rotational fraction)")
+    elif color_by == "weights":
+        ax.plot([], [], color=cmap(0.9), lw=2, label=f"discrete (colour: {color_label})")
     else:
         ax.plot([], [], color=color, lw=linewidth, label="discrete")
-    if legend:
-        place_legend(ax)
-    return ax
