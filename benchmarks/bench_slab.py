@@ -42,10 +42,6 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
 
-    # 300 k-points x 240 branches is estimated at 1.11 GB (eigenvectors and work space),
-    # above the default limit of 2**30 bytes; the limit read is granphon.kpaths' (setting
-    # granphon.bands.MAX_BAND_BYTES, as the error message says, has no effect)
-    granphon.kpaths.MAX_BAND_BYTES = 2**31
     atoms = slab(gp.fcc(), (0, 0, 1), args.layers)
     t0 = time.perf_counter()
     crystal = gp.GranularCrystal(atoms, paper_glass())

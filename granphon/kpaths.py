@@ -28,7 +28,7 @@ __all__ = ["band_path", "scaled_cell", "MAX_BAND_BYTES"]
 #: The most memory (bytes) a band structure may take: k-points x branches x
 #: eigenvectors (complex), with the dynamical matrices and overlaps built on the way.
 #: :func:`band_path` refuses a larger ``npoints`` before computing anything.
-MAX_BAND_BYTES = 2**30
+MAX_BAND_BYTES = 2**33  # 8.6 GB: a third of a 24 GiB machine
 
 #: A point name ASE's path strings can hold: a capital letter, then lower-case letters
 #: or digits ("G", "X", "K1", "Gamma").
@@ -71,7 +71,7 @@ def _check_memory(crystal, n_kpoints: int) -> None:
         raise GranphonError(
             f"npoints={n_kpoints} would need about {need / 1e9:.3g} GB ({n_kpoints} k-points x "
             f"{dof} branches x {dof}-component complex eigenvectors), above the limit of "
-            f"{MAX_BAND_BYTES / 1e9:.3g} GB (granphon.bands.MAX_BAND_BYTES): use "
+            f"{MAX_BAND_BYTES / 1e9:.3g} GB (granphon.kpaths.MAX_BAND_BYTES): use "
             f"npoints <= {MAX_BAND_BYTES // per}"
         )
 
