@@ -682,17 +682,19 @@ INTERCHANGE = [
     ),
     (
         "extxyz-write-to-directory",
-        lambda: _io_ase().write_extxyz(gp.fcc(A, RHO), _f("adir")),
+        lambda: _io_ase().write_extxyz(_f("adir"), gp.fcc(A, RHO)),
         r"is a directory",
     ),
     (
-        "extxyz-write-existing",
-        lambda: _io_ase().write_extxyz(gp.fcc(A, RHO), _f("exists.png")),
-        r"force",
+        "output-is-an-input",
+        lambda: __import__("granphon.io").io.check_output_path(
+            _f("plain.extxyz"), inputs=[_f("plain.extxyz")]
+        ),
+        r"plain.extxyz'.*input file.*another output",
     ),
     (
         "extxyz-write-under-a-file",
-        lambda: _io_ase().write_extxyz(gp.fcc(A, RHO), _f("junk.foo") + "/x.extxyz"),
+        lambda: _io_ase().write_extxyz(_f("junk.foo") + "/x.extxyz", gp.fcc(A, RHO)),
         r"is a file, not a directory",
     ),
     # FCC, paper's orientation: a_2 = (0, a, 0) is a contact, and in an n-fold supercell
@@ -901,7 +903,16 @@ CLI = [
     ("cli-out-directory", ["bands", "--out", "{files}/adir"], r"--out: .*is a directory"),
     ("cli-out-suffix", ["bands", "--out", "{tmp}/x.jpg2"], r"--out: .*\.png, \.pdf, \.svg"),
     ("cli-out-only-suffix", ["bands", "--out", "{tmp}/.png"], r"--out: .*file name before"),
-    ("cli-out-exists", ["bands", "--out", "{files}/exists.png"], r"--out: .*pass --force"),
+    (
+        "cli-data-is-the-input",
+        ["bands", "{files}/plain.extxyz", *_OUT, "--data", "{files}/plain.extxyz"],
+        r"--data: .*plain.extxyz'.*input file",
+    ),
+    (
+        "cli-out-is-the-input",
+        ["bands", "{files}/plain.extxyz", "--out", "{files}/plain.extxyz", "--force"],
+        r"--out: .*plain.extxyz'.*input file",
+    ),
     (
         "cli-out-under-a-file",
         ["bands", "--out", "{files}/exists.png/x.png"],

@@ -75,12 +75,35 @@ def test_bands_csv_in_si_units(tmp_path):
     assert np.allclose(table[:, 4:10] / (2 * np.pi), table[:, 10:])
 
 
-def test_existing_output_is_not_overwritten_without_force(tmp_path, capsys):
-    out = tmp_path / "x.png"
-    out.write_bytes(b"keep")
-    assert main(["bands", "--out", str(out), "--models", "none"]) == 2
-    assert "--force" in capsys.readouterr().err
-    assert out.read_bytes() == b"keep"
+def test_quick_start_runs_twice_in_the_same_directory(tmp_path, monkeypatch):
+    # README quick start: `granphon bands fcc --out fcc.png`, then again (phonopy and
+    # ASE overwrite their outputs too); --force stays accepted
+    monkeypatch.chdir(tmp_path)
+    png = b"\x89PNG\r\n\x1a\n"
+    for _ in range(2):
+        assert main(["bands", "fcc", "--out", "fcc.png"]) == 0
+        assert (tmp_path / "fcc.png").read_bytes()[:8] == png
+    (tmp_path / "fcc.png").write_bytes(b"old")
+    assert main(["bands", "fcc", "--out", "fcc.png", "--force"]) == 0
+    assert (tmp_path / "fcc.png").read_bytes()[:8] == png
+    data = ["--points", "20", "--models", "none", "--data", "b.csv"]
+    for _ in range(2):
+        assert main(["bands", "fcc", "--out", "b.png", *data]) == 0
+    assert (tmp_path / "b.csv").stat().st_size > 1000
+
+
+def test_the_input_structure_file_is_never_overwritten(tmp_path, capsys):
+    import granphon.io.ase
+
+    src = tmp_path / "crystal.extxyz"
+    gp.io.ase.write_extxyz(src, gp.fcc(2e-3, 2000.0))
+    before = src.read_bytes()
+    for extra in (["--data", str(src)], ["--out", str(src)], ["--data", str(src), "--force"]):
+        argv = ["bands", str(src), "--out", str(tmp_path / "x.png"), *extra]
+        assert main(argv) == 2
+        assert "input file" in capsys.readouterr().err
+    assert src.read_bytes() == before
+    assert not (tmp_path / "x.png").exists()
 
 
 def test_missing_output_directory_and_bad_input_are_clear_errors(tmp_path, capsys):
@@ -148,7 +171,7 @@ def test_structure_file_gets_per_pair_hertz_mindlin(tmp_path):
     from granphon.io.ase import write_extxyz
 
     atoms = _rocksalt()
-    write_extxyz(atoms, tmp_path / "rs.extxyz")
+    write_extxyz(tmp_path / "rs.extxyz", atoms)
     f = _gamma_hz(tmp_path, ["bands", str(tmp_path / "rs.extxyz")])
     api = gp.GranularCrystal(atoms, gp.HertzMindlin(69e9, 0.3, 2e-3))
     ref = np.sort(api.omega(np.zeros(3))) / (2 * np.pi)
@@ -161,7 +184,7 @@ def test_relative_rolling_is_per_contact(tmp_path):
     from granphon.io.ase import write_extxyz
 
     atoms = _rocksalt()
-    write_extxyz(atoms, tmp_path / "rs.extxyz")
+    write_extxyz(tmp_path / "rs.extxyz", atoms)
     f = _gamma_hz(tmp_path, ["bands", str(tmp_path / "rs.extxyz"), "--g-b-rel", "0.1"])
     # Hertz by hand: R* = (1 mm * 0.5 mm) / 1.5 mm, E* = E / (2 (1 - nu^2))
     r_eff, e_star = 1e-3 * 0.5e-3 / 1.5e-3, 69e9 / (2 * (1 - 0.3**2))
@@ -233,9 +256,9 @@ def test_messages_speak_of_options_not_python():
     msg = command_line_message(str(info.value))
     assert "give --density on the command line" in msg and "make_packing" not in msg
     with pytest.raises(GranphonError) as info:
-        check_output_path(__file__)
+        check_output_path(__file__, inputs=[__file__])
     msg = command_line_message(str(info.value))
-    assert "pass --force" in msg and "force=True" not in msg
+    assert "input file" in msg and "force" not in msg
 
 
 def _without_density():
@@ -265,7 +288,7 @@ def test_title_gives_the_range_of_per_contact_stiffness(tmp_path, monkeypatch):
     cell = np.diag([3e-3, 2e-3, 2e-3])
     atoms = Atoms("NaCl", positions=[[0, 0, 0], [1.5e-3, 0, 0]], cell=cell, pbc=True)
     atoms = gp.make_packing(atoms, diameter=np.array([2e-3, 1e-3]), density=2000.0)
-    write_extxyz(atoms, tmp_path / "two.extxyz")
+    write_extxyz(tmp_path / "two.extxyz", atoms)
     titles = []
     monkeypatch.setattr(
         granphon.plotting, "save_figure", lambda fig, path: titles.append(fig.axes[0].get_title())

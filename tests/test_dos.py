@@ -129,7 +129,7 @@ def test_dos_plot_keeps_six_modes_under_the_curve_in_khz(fcc):
     plt.close(fig)
 
 
-def test_dos_command_writes_figure_and_data_and_refuses_to_overwrite(tmp_path, capsys):
+def test_dos_command_writes_figure_and_data_and_runs_again(tmp_path, capsys):
     from granphon.cli import main
 
     out, data = tmp_path / "dos.png", tmp_path / "dos.csv"
@@ -137,6 +137,7 @@ def test_dos_command_writes_figure_and_data_and_refuses_to_overwrite(tmp_path, c
     assert out.stat().st_size > 1000
     table = np.loadtxt(data, delimiter=",", skiprows=1)
     assert np.trapezoid(table[:, 2], table[:, 1]) == pytest.approx(6, rel=1e-9)
-    assert main(["dos", "fcc", "--mesh", "6", "--out", str(out)]) == 2
-    assert "--force" in capsys.readouterr().err
+    out.write_bytes(b"old")
+    assert main(["dos", "fcc", "--mesh", "6", "--out", str(out)]) == 0
+    assert out.stat().st_size > 1000
     assert main(["dos", "fcc", "--out", str(tmp_path / "no" / "dos.png")]) == 2

@@ -24,8 +24,10 @@ def test_figures_command_writes_discrete_and_continuum_figures(tmp_path):
         "summary.md",
     } <= names
     assert all((tmp_path / n).stat().st_size > 1000 for n in names)
-    # a second run without --force refuses to overwrite
-    assert main(["figures", "--out", str(tmp_path), "--no-simulation"]) == 2
+    # a second run overwrites (with or without --force)
+    (tmp_path / "summary.md").write_text("old")
+    assert main(["figures", "--out", str(tmp_path), "--no-simulation"]) == 0
+    assert (tmp_path / "summary.md").read_text() != "old"
 
 
 def test_figures_into_a_missing_directory_is_a_clear_error(tmp_path, capsys):
@@ -48,12 +50,14 @@ def test_continuum_figures_check_their_files_before_any_work(tmp_path):
     from granphon.figures import make_figures
     from granphon.figures.continuum import CONTINUUM_FIGURES
 
-    (tmp_path / CONTINUUM_FIGURES[-1]).write_bytes(b"keep")
-    with pytest.raises(GranphonError, match="force=True"):
-        make_figures(tmp_path, progress=False)
-    assert sorted(p.name for p in tmp_path.iterdir()) == [CONTINUUM_FIGURES[-1]]
     with pytest.raises(GranphonError, match="does not exist"):
         make_figures(tmp_path / "missing", progress=False)
+    assert not (tmp_path / "missing").exists()
+    (tmp_path / "adir").mkdir()
+    (tmp_path / "adir" / CONTINUUM_FIGURES[0]).mkdir()  # a directory in the way
+    with pytest.raises(GranphonError, match="is a directory"):
+        make_figures(tmp_path / "adir", progress=False)
+    assert sorted(p.name for p in (tmp_path / "adir").iterdir()) == [CONTINUUM_FIGURES[0]]
 
 
 def test_figure_code_lives_in_granphon_figures_and_sets_no_backend():

@@ -129,10 +129,11 @@ def test_writing_to_a_missing_directory_names_the_fix(tmp_path):
         lammps.write_lammps(paper(False), tmp_path / "nope", n_layers=8)
 
 
-def test_existing_run_is_not_overwritten_silently(tmp_path):
+def test_existing_run_is_overwritten(tmp_path):
     lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
-    with pytest.raises(GranphonError, match="force=True"):
-        lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16)
+    first = {p.name: p.stat().st_size for p in tmp_path.iterdir()}
+    lammps.write_lammps(paper(False), tmp_path, n_layers=10, n_samples=16)
+    assert {p.name: p.stat().st_size for p in tmp_path.iterdir()} != first
     lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16, force=True)
     lammps.write_lammps(paper(False), tmp_path, n_layers=8, n_samples=16, overwrite=True)
 

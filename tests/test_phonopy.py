@@ -374,11 +374,11 @@ def test_band_yaml_segments_share_their_special_points(fcc, tmp_path):
     np.testing.assert_allclose(d["distance"][-1], bs.distance[-1] / (2 * np.pi), rtol=1e-9)
 
 
-def test_band_yaml_does_not_overwrite_or_write_into_missing_directory(bands, tmp_path):
+def test_band_yaml_overwrites_but_does_not_write_into_missing_directory(bands, tmp_path):
     out = tmp_path / "band.yaml"
     write_band_yaml(bands, out)
-    with pytest.raises(GranphonError, match="force=True"):
-        write_band_yaml(bands, out)
+    write_band_yaml(bands, out, unit="Hz")
+    assert read_band_yaml(out)["frequency_unit"] == "Hz"
     write_band_yaml(bands, out, force=True, unit="kHz")
     assert read_band_yaml(out)["frequency_unit"] == "kHz"
     with pytest.raises(GranphonError, match="does not exist"):

@@ -21,6 +21,7 @@ __all__ = [
     "add_output_arguments",
     "check_outputs",
     "check_option_output",
+    "input_files",
     "crystal_from_args",
     "contact_summary",
     "model_names",
@@ -154,31 +155,51 @@ def add_unit_argument(group, default: str, help: str = "frequency axis") -> None
 
 def add_output_arguments(group, out_default: str, data_help: str) -> None:
     """``--out`` (a figure), ``--data`` (described by ``data_help``) and ``--force``."""
-    group.add_argument("--out", default=out_default, help="figure file (.png, .pdf or .svg)")
+    group.add_argument(
+        "--out",
+        default=out_default,
+        help="figure file (.png, .pdf or .svg), overwritten if it exists",
+    )
     group.add_argument("--data", default=None, help=data_help)
     group.add_argument(
-        "--force", action="store_true", dest="overwrite", help="overwrite existing output files"
+        "--force",
+        action="store_true",
+        dest="overwrite",
+        help="accepted for compatibility: output files are always overwritten "
+        "(never the input structure file)",
     )
 
 
+def input_files(args: argparse.Namespace) -> list[str]:
+    """The files a command reads: the structure file of ``lattice``, if it is one."""
+    name = getattr(args, "lattice", None)
+    return [str(name)] if name is not None and os.path.isfile(str(name)) else []
+
+
 def check_option_output(
-    option: str, path: str, force: bool, suffixes: Iterable[str] | None = None
+    option: str,
+    path: str,
+    force: bool,
+    suffixes: Iterable[str] | None = None,
+    inputs: Iterable[str] = (),
 ) -> None:
     """:func:`granphon.io.check_output_path` for the file of ``option`` (``"--out"``):
     its message starts with the option."""
     from ..errors import GranphonError
 
     try:
-        check_output_path(path, force, suffixes)
+        check_output_path(path, force, suffixes, inputs)
     except GranphonError as exc:
         raise GranphonError(f"{option}: {exc}") from None
 
 
 def check_outputs(args: argparse.Namespace, data_suffixes: Iterable[str]) -> None:
-    """Check ``args.out`` and ``args.data`` (see :func:`add_output_arguments`) before work."""
-    check_option_output("--out", args.out, args.overwrite, FIGURE_SUFFIXES)
+    """Check ``args.out`` and ``args.data`` (see :func:`add_output_arguments`) before
+    work: existing outputs are overwritten, the input structure file never is."""
+    inputs = input_files(args)
+    check_option_output("--out", args.out, args.overwrite, FIGURE_SUFFIXES, inputs)
     if args.data:
-        check_option_output("--data", args.data, args.overwrite, data_suffixes)
+        check_option_output("--data", args.data, args.overwrite, data_suffixes, inputs)
         if os.path.abspath(args.data) == os.path.abspath(args.out):
             from ..errors import GranphonError
 

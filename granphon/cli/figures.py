@@ -31,7 +31,9 @@ class Command:
             help="skip the time-domain simulation maps (the slow part)",
         )
         parser.add_argument(
-            "--force", action="store_true", help="overwrite figures already in the directory"
+            "--force",
+            action="store_true",
+            help="accepted for compatibility: existing figures are always overwritten",
         )
 
     @staticmethod

@@ -11,8 +11,8 @@
   long-wavelength coefficients, the paper's printed value, granphon's value, status;
 * :func:`make_all` (:mod:`granphon.figures.make`) -- all of them.
 
-Every function checks its output files before any work and refuses to overwrite
-without ``force`` (:func:`granphon.io.check_output_path`).  Frequencies are
+Every function checks its output files before any work and overwrites existing
+ones (:func:`granphon.io.check_output_path`; ``force`` is accepted and ignored).  Frequencies are
 normalised by the longitudinal cut-off ``omega_L^c = sqrt(8 (K_N + K_S) / m)`` as in
 the paper; the beads are :func:`granphon.paper_crystal`'s (a = 2 mm, rho_b =
 2000 kg/m^3, E = 69 GPa, nu = 0.3, F_N^0 = 2 mN).

@@ -29,8 +29,9 @@ def make_all(
     outdir : str or path
         Existing directory.
     force : bool
-        Overwrite existing files; without it, any existing output file is an error,
-        raised before any work (:func:`granphon.io.check_output_paths`).
+        Accepted for compatibility and ignored: existing files are overwritten (the
+        output names are still checked before any work,
+        :func:`granphon.io.check_output_paths`).
     simulation : bool
         Also run the time-domain simulations of Figs. 4-5 and the Hertz run of
         docs/simulation.md (the slow part).

@@ -13,7 +13,7 @@
 
 The submodules import phonopy, ASE and LAMMPS lazily, so ``import granphon.io`` is
 cheap.
-Writers never overwrite an existing file unless ``force=True``, and refuse a
+Writers overwrite an existing output file (never an input file they read), and refuse a
 directory that does not exist.
 """
 

@@ -5,24 +5,26 @@ A packing is an ``ase.Atoms`` in metres with per-bead arrays ``diameter`` (m) an
 ``ase.io.write``/``ase.io.read`` already round-trips them.  But ASE writes the
 columns with a fixed ``%16.8f``: in metres that keeps only 1e-8 m, a relative error
 of 5e-6 on the positions and diameters of 2 mm beads (and total loss for
-micrometre beads).  :func:`write_extxyz` therefore writes lengths (positions,
-cell, ``diameter``) in units of the mean bead diameter, records that unit (m) in
-the comment line as ``granphon_length_unit``, and :func:`read_extxyz` scales back;
-the file stays a standard extxyz that any ASE tool reads (beads then look like
-unit spheres in ``ase gui``).  Files without the key (plain ASE output in metres)
-are read as metres.
+micrometre beads).  :func:`write_extxyz` therefore writes the same standard extxyz
+(ASE's own comment line: ``Lattice``, ``Properties``, ``pbc``, ``info``) with every
+real column in ``%.16e``, 17 significant digits: lengths stay in metres, exact to
+the last bit, and a plain ``ase.io.read``, ``ase gui`` or OVITO open the file in
+metres.  Files of earlier granphon versions wrote lengths in units of the mean
+bead diameter, with that unit (m) as ``granphon_length_unit`` in the comment line;
+:func:`read_extxyz` still scales them back.  Files without the key are metres.
 """
 
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..build import length_scale, make_packing, validate_packing
+from ..build import make_packing, validate_packing
 from ..errors import GranphonError
 from .output import check_output_path
 
@@ -33,33 +35,79 @@ PathLike = str | os.PathLike
 
 __all__ = ["write_extxyz", "read_extxyz", "read_structure", "LENGTH_UNIT_KEY"]
 
-#: Key of ``atoms.info`` (and of the extxyz comment line) holding the length unit in m.
+#: Key of the extxyz comment line of earlier granphon files: their length unit in m.
 LENGTH_UNIT_KEY = "granphon_length_unit"
 
 #: Per-bead arrays that are lengths (scaled with the positions).
 LENGTH_ARRAYS = ("diameter",)
 
+#: Columns ASE's writer leaves out or writes itself.
+_SKIPPED = ("symbols", "positions", "numbers", "species", "pos")
 
-def write_extxyz(atoms: Atoms | Sequence[Atoms], filename: PathLike, force: bool = False) -> None:
-    """Write a packing (or a list of packings) as extended XYZ.
+
+def _is_images(obj) -> bool:
+    from ase import Atoms
+
+    return isinstance(obj, Atoms) or (
+        isinstance(obj, (list, tuple)) and bool(obj) and isinstance(obj[0], Atoms)
+    )
+
+
+def _write_frame(fh, atoms: Atoms) -> None:
+    """One extxyz frame: ASE's comment line and columns, reals in ``%.16e``."""
+    from ase.io.extxyz import output_column_format
+
+    columns = ["symbols", "positions"] + [k for k in atoms.arrays if k not in _SKIPPED]
+    arrays = {k: atoms.arrays[k] for k in columns[2:]}
+    arrays["symbols"] = np.array(atoms.get_chemical_symbols())
+    arrays["positions"] = atoms.get_positions()
+    comment, ncols, dtype, fmt = output_column_format(atoms, columns, arrays, True)
+    fmt = fmt.replace("%16.8f", "%24.16e")
+    data = np.zeros(len(atoms), dtype)
+    for column, ncol in zip(columns, ncols):
+        value = arrays[column]
+        if ncol == 1:
+            data[column] = np.squeeze(value)
+        else:
+            for c in range(ncol):
+                data[column + str(c)] = value[:, c]
+    fh.write(f"{len(atoms)}\n{comment}\n")
+    fh.writelines(fmt % tuple(row) for row in data)
+
+
+def write_extxyz(
+    filename: PathLike | Atoms | Sequence[Atoms],
+    atoms: Atoms | Sequence[Atoms] | PathLike,
+    force: bool = False,
+) -> None:
+    """Write a packing (or a list of packings) as extended XYZ, in metres.
+
+    The argument order is ``ase.io.write``'s (file first); the older order
+    ``write_extxyz(atoms, filename)`` still works, with a ``DeprecationWarning``.
 
     Parameters
     ----------
+    filename : str or path
+        Output file; its directory must exist; an existing file is overwritten.
     atoms : ase.Atoms or list of ase.Atoms
         Packings in metres with ``diameter``/``density`` arrays (any further
         per-bead arrays and ``info`` entries are written too).
-    filename : str or path
-        Output file; its directory must exist.
     force : bool
-        Overwrite an existing file.
+        Accepted for compatibility and ignored.
 
     Raises
     ------
     GranphonError
-        Not a valid packing, missing directory, existing file without ``force``.
+        Not a valid packing, or the directory is missing.
     """
-    import ase.io
-
+    if _is_images(filename) and not _is_images(atoms):
+        warnings.warn(
+            "write_extxyz(atoms, filename) is deprecated: write write_extxyz(filename, atoms), "
+            "the order of ase.io.write",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        filename, atoms = atoms, filename
     images = [atoms] if not isinstance(atoms, (list, tuple)) else list(atoms)
     if not images:
         raise GranphonError("nothing to write: give at least one packing")
@@ -67,16 +115,13 @@ def write_extxyz(atoms: Atoms | Sequence[Atoms], filename: PathLike, force: bool
     out = []
     for a in images:
         validate_packing(a)
-        unit = length_scale(a)
         b = a.copy()
         b.calc = None
-        b.set_cell(np.asarray(a.cell) / unit, scale_atoms=False)
-        b.set_positions(a.get_positions() / unit)
-        for name in LENGTH_ARRAYS:
-            b.set_array(name, a.arrays[name] / unit)
-        b.info[LENGTH_UNIT_KEY] = float(unit)
+        b.info.pop(LENGTH_UNIT_KEY, None)
         out.append(b)
-    ase.io.write(str(path), out, format="extxyz")
+    with open(path, "w") as fh:
+        for b in out:
+            _write_frame(fh, b)
 
 
 def _read_images(filename: PathLike, index, format: str | None) -> tuple[list, bool]:

@@ -4,9 +4,12 @@ Every writer of granphon (figures, the command line, extended XYZ, phonopy's
 ``band.yaml``, LAMMPS inputs) asks :func:`check_output_path` (one file) or
 :func:`check_output_paths` (several files, reported together) *before* it does any
 work.  The policy lives here only: the parent directory must exist, a directory is
-not a file, an existing file is not overwritten unless ``force`` is true, and the
-file name ends with one of the allowed suffixes when the writer has a choice of
-formats.
+not a file, the file name ends with one of the allowed suffixes when the writer has
+a choice of formats, and an output never replaces one of the writer's *input* files
+(``inputs``: the structure file a command read, say).  An existing output file is
+overwritten, as phonopy and ASE do, so that a command can be run again in the same
+directory; ``force`` (``--force`` on the command line) is still accepted and changes
+nothing.
 """
 
 from __future__ import annotations
@@ -61,10 +64,17 @@ def _check_one(path: Path, suffixes: tuple[str, ...] | None) -> None:
         )
 
 
+def _same_file(a: Path, b: Path) -> bool:
+    if a.exists() and b.exists():
+        return os.path.samefile(a, b)
+    return os.path.abspath(a) == os.path.abspath(b)
+
+
 def check_output_paths(
     filenames: Iterable[str | os.PathLike],
     force: bool = False,
     suffixes: str | Iterable[str] | None = None,
+    inputs: Iterable[str | os.PathLike] = (),
 ) -> list[Path]:
     """Validate several files to be written; return them as :class:`~pathlib.Path`.
 
@@ -73,10 +83,14 @@ def check_output_paths(
     filenames : iterable of str or path-like
         The files a writer is about to create.
     force : bool
-        Allow replacing existing files.
+        Accepted for compatibility and ignored: existing output files are always
+        overwritten (input files never are, see ``inputs``).
     suffixes : str or iterable of str, optional
         Allowed file-name endings, with or without the dot (``"png"``, ``".csv"``),
         compared case-insensitively; ``None`` allows any name.
+    inputs : iterable of str or path-like
+        Files the writer has read (a structure file): an output naming one of them
+        is refused, with or without ``force``.
 
     Returns
     -------
@@ -87,20 +101,21 @@ def check_output_paths(
     GranphonError
         A name is not a string or path, its directory does not exist, it is a
         directory, its suffix is not allowed, or (naming every such file at once)
-        files exist and ``force`` is false.
+        it is one of the ``inputs``.
     """
+    del force  # outputs are overwritten; kept in the signature for compatibility
     allowed = _normalized_suffixes(suffixes)
     paths = [_as_path(f) for f in filenames]
+    read = [_as_path(f) for f in inputs]
+    clobbered = [str(p) for p in paths if any(_same_file(p, r) for r in read)]
+    if clobbered:
+        names = ", ".join(repr(p) for p in clobbered)
+        raise GranphonError(
+            f"cannot write {names}: it is an input file that would be overwritten; "
+            "choose another output file name"
+        )
     for path in paths:
         _check_one(path, allowed)
-    existing = [str(p) for p in paths if p.exists()]
-    if existing and not force:
-        names = ", ".join(repr(p) for p in existing)
-        verb = "already exists" if len(existing) == 1 else "already exist"
-        raise GranphonError(
-            f"{names} {verb} and would be overwritten: pass force=True "
-            "(--force on the command line) or choose another file name"
-        )
     return paths
 
 
@@ -108,6 +123,7 @@ def check_output_path(
     filename: str | os.PathLike,
     force: bool = False,
     suffixes: str | Iterable[str] | None = None,
+    inputs: Iterable[str | os.PathLike] = (),
 ) -> Path:
     """Validate a file to be written and return it as a :class:`~pathlib.Path`.
 
@@ -116,10 +132,13 @@ def check_output_path(
     filename : str or path-like
         The file a writer is about to create.
     force : bool
-        Allow replacing an existing file.
+        Accepted for compatibility and ignored: an existing output file is
+        overwritten.
     suffixes : str or iterable of str, optional
         Allowed file-name endings (e.g. ``("png", "pdf", "svg")``); ``None`` allows
         any name.
+    inputs : iterable of str or path-like
+        Files the writer has read: naming one of them as the output is refused.
 
     Returns
     -------
@@ -129,7 +148,7 @@ def check_output_path(
     ------
     GranphonError
         The name is not a string or path, the parent directory does not exist, the
-        path is a directory, its suffix is not one of ``suffixes``, or the file
-        exists and ``force`` is false.
+        path is a directory, its suffix is not one of ``suffixes``, or it is one of
+        the ``inputs``.
     """
-    return check_output_paths([filename], force, suffixes)[0]
+    return check_output_paths([filename], force, suffixes, inputs)[0]
