@@ -93,10 +93,10 @@ def test_quick_start_runs_twice_in_the_same_directory(tmp_path, monkeypatch):
 
 
 def test_the_input_structure_file_is_never_overwritten(tmp_path, capsys):
-    import granphon.io.ase
+    from granphon.io.ase import write_extxyz
 
     src = tmp_path / "crystal.extxyz"
-    gp.io.ase.write_extxyz(src, gp.fcc(2e-3, 2000.0))
+    write_extxyz(src, gp.fcc(2e-3, 2000.0))
     before = src.read_bytes()
     for extra in (["--data", str(src)], ["--out", str(src)], ["--data", str(src), "--force"]):
         argv = ["bands", str(src), "--out", str(tmp_path / "x.png"), *extra]

@@ -64,7 +64,7 @@ def _write_frame(fh, atoms: Atoms) -> None:
     comment, ncols, dtype, fmt = output_column_format(atoms, columns, arrays, True)
     fmt = fmt.replace("%16.8f", "%24.16e")
     data = np.zeros(len(atoms), dtype)
-    for column, ncol in zip(columns, ncols):
+    for column, ncol in zip(columns, ncols, strict=True):
         value = arrays[column]
         if ncol == 1:
             data[column] = np.squeeze(value)
