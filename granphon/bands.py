@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from ase.spectrum.band_structure import BandStructure as _AseBandStructure
 
 from .kpaths import MAX_BAND_BYTES, band_path
 from .spacegroup import seekpath_points  # noqa: F401 - its old home
@@ -30,9 +31,11 @@ from .units import convert_frequency
 
 __all__ = [
     "BandStructure",
+    "FrequencyBands",
     "band_path",
     "band_structure",
     "connect_bands",
+    "gamma_first",
     "DEFAULT_PATHS",
     "MAX_BAND_BYTES",
 ]
@@ -75,6 +78,27 @@ def connect_bands(eigenvectors: np.ndarray, breaks: Any = ()) -> np.ndarray:
         sigma[rows] = cols
         order[i] = sigma[order[i - 1]]
     return order
+
+
+class FrequencyBands(_AseBandStructure):
+    """An :class:`ase.spectrum.band_structure.BandStructure` of frequencies (what
+    :meth:`BandStructure.to_ase` returns): ``energies`` hold frequencies in ``unit``,
+    and :meth:`plot` defaults to a frequency axis from 0 to just above the top band,
+    labelled with the unit (ASE's own default, -10 ... 5 "energies [eV]" around a
+    Fermi level, would show none of the bands)."""
+
+    def __init__(self, path: Any, energies: Any, unit: str = "kHz") -> None:
+        super().__init__(path, energies, reference=0.0)
+        self.unit = unit
+
+    def plot(self, *args: Any, **kwargs: Any) -> Any:
+        """ASE's ``plot`` with ``emin = 0``, ``emax = 1.05 x`` the top band and
+        ``ylabel = "frequency [<unit>]"`` unless given."""
+        top = float(np.max(self.energies)) if np.size(self.energies) else 1.0
+        kwargs.setdefault("emin", 0.0)
+        kwargs.setdefault("emax", 1.05 * top if top > 0 else 1.0)
+        kwargs.setdefault("ylabel", f"frequency [{self.unit}]")
+        return super().plot(*args, **kwargs)
 
 
 @dataclass
@@ -124,20 +148,29 @@ class BandStructure:
     def n_bands(self) -> int:
         return self.omega.shape[1]
 
+    def __repr__(self) -> str:
+        f = self.frequency
+        name = getattr(self.path, "path", "?")
+        return (
+            f"BandStructure(path {name!r}: {len(self.kpts)} k-points over "
+            f"{self.distance[-1]:.4g} rad/m, {self.n_bands} bands, omega "
+            f"{self.omega.min():.4g} ... {self.omega.max():.4g} rad/s "
+            f"(f {f.min():.4g} ... {f.max():.4g} Hz), omega_ref {self.omega_ref:.4g} rad/s)"
+        )
+
     @property
     def frequency(self) -> np.ndarray:
         """Cyclic frequencies ``omega / 2 pi`` in Hz, (N, nb)."""
         return convert_frequency(self.omega, "Hz")
 
-    def to_ase(self, unit: str = "kHz"):
-        """An :class:`ase.spectrum.band_structure.BandStructure` holding the
-        frequencies (sorted per point) in ``unit`` (one of
-        :data:`granphon.units.FREQUENCY_UNITS`: "rad/s", "Hz", "kHz", "THz") as its
-        "energies", so ``bs.plot()`` and ``ase band-structure`` work."""
-        from ase.spectrum.band_structure import BandStructure as AseBS
-
+    def to_ase(self, unit: str = "kHz") -> FrequencyBands:
+        """An :class:`ase.spectrum.band_structure.BandStructure` (a
+        :class:`FrequencyBands`) holding the frequencies (sorted per point) in ``unit``
+        (one of :data:`granphon.units.FREQUENCY_UNITS`: "rad/s", "Hz", "kHz", "THz")
+        as its "energies", reference 0; its ``plot()`` shows every band from 0 with
+        the unit on the axis (``bs.to_ase().plot(filename="bands.png")``)."""
         energies = convert_frequency(np.sort(self.omega, axis=1)[None], unit)
-        return AseBS(self.path, energies, reference=0.0)
+        return FrequencyBands(self.path, energies, unit)
 
     def write_band_yaml(
         self, filename: str | os.PathLike = "band.yaml", force: bool = False, **kwargs: Any
@@ -162,6 +195,57 @@ class BandStructure:
             "translational": self.translational.tolist(),
             "omega_ref": self.omega_ref,
         }
+
+
+def _forward(d: np.ndarray) -> bool:
+    """A direction whose first non-zero Cartesian component is positive."""
+    big = np.abs(d) > 1e-9 * max(float(np.abs(d).max()), 1e-300)
+    return bool(big.any() and d[np.argmax(big)] > 0)
+
+
+def gamma_first(path: str, special: dict, reciprocal_cell: np.ndarray | None = None) -> str:
+    """A default path rewritten to start at Gamma and head forward.
+
+    ASE's standard paths do not all start at Gamma (the 2D square lattice's is
+    ``"MGXM"``).  The first segment is rewritten: a closed loop through ``G`` is
+    rotated to start and end there (``"MGXM"`` -> ``"GXMG"``), an open segment ending
+    at ``G`` is reversed.  Of the two senses of a loop, the one whose first step
+    (Cartesian, through ``reciprocal_cell``) has its first non-zero component
+    positive is kept, ASE's own sense if both or neither do.  Other segments and
+    paths already starting at ``G`` are returned unchanged.
+
+    Parameters
+    ----------
+    path : str
+        ASE special-point string (``","`` separates segments).
+    special : dict
+        Special points, fractional reciprocal coordinates.
+    reciprocal_cell : ndarray (3, 3), optional
+        Rows: reciprocal vectors (rad/m), for the sense of the loop.
+
+    Returns
+    -------
+    str
+    """
+    from ase.dft.kpoints import parse_path_string
+
+    segments = parse_path_string(path)
+    if not segments or not segments[0] or segments[0][0] == "G" or "G" not in segments[0]:
+        return path
+    seg = segments[0]
+    if seg[0] == seg[-1]:  # a loop: rotate it to G ... G
+        i = seg.index("G")
+        seg = seg[i:] + seg[1 : i + 1]
+        if reciprocal_cell is not None:
+            cart = {n: np.asarray(special[n], float) @ reciprocal_cell for n in seg[:2] + seg[-2:]}
+            ahead, back = cart[seg[1]] - cart["G"], cart[seg[-2]] - cart["G"]
+            if not _forward(ahead) and _forward(back):
+                seg = seg[::-1]
+    elif seg[-1] == "G":
+        seg = seg[::-1]
+    else:
+        return path
+    return ",".join(["".join(seg)] + ["".join(s) for s in segments[1:]])
 
 
 def _segment_breaks(path) -> list[int]:
@@ -195,7 +279,8 @@ def band_structure(crystal: Any, path: Any = "auto", npoints: int = 200) -> Band
     ----------
     crystal : GranularCrystal
     path : str, BandPath or explicit points
-        See :func:`band_path`.
+        See :func:`band_path`; ``"auto"`` (the lattice's standard path) starts at
+        Gamma (:func:`gamma_first`).
     npoints : int
         Number of k-points.
 
@@ -204,6 +289,10 @@ def band_structure(crystal: Any, path: Any = "auto", npoints: int = 200) -> Band
     BandStructure
     """
     bp = band_path(crystal, path, npoints)
+    if isinstance(path, str) and path.strip().lower() == "auto":
+        start = gamma_first(bp.path, bp.special_points, crystal.reciprocal_cell)
+        if start != bp.path:
+            bp = band_path(crystal, start, npoints)
     frac = bp.kpts
     kpts = frac @ crystal.reciprocal_cell
     distance, ticks, tick_labels = bp.get_linear_kpoint_axis()

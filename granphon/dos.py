@@ -87,6 +87,14 @@ class DensityOfStates:
     weights: np.ndarray = field(repr=False)
     translational_weight: np.ndarray = field(repr=False)
 
+    def __repr__(self) -> str:
+        return (
+            f"DensityOfStates({self.method}, mesh {tuple(self.mesh)} ({self.n_kpoints} k, "
+            f"{self.n_irreducible} irreducible), {self.n_beads} bead(s), {len(self.omega)} "
+            f"omega from 0 to {self.omega[-1]:.4g} rad/s, sigma {self.sigma:.4g} rad/s, "
+            f"states/(rad/s)/cell, integral {self.integral():.6g})"
+        )
+
     def integral(self, part: str = "total") -> float:
         """``int g d omega`` of ``part`` ("total", "translational", "rotational"): the
         trapezoidal rule for the Gaussian, the bin sum for the histogram (``6 n`` for the

@@ -139,6 +139,15 @@ class Modes:
         """Fraction of the kinetic energy in rotation, (..., nb)."""
         return 1.0 - self.translational
 
+    def __repr__(self) -> str:
+        w, (names, counts) = self.omega, np.unique(np.asarray(self.labels, str), return_counts=True)
+        span = f"{w.min():.4g} ... {w.max():.4g} rad/s" if w.size else "none"
+        labels = ", ".join(f"{n} {c}" for n, c in zip(names, counts, strict=True)) or "none"
+        return (
+            f"Modes(k {tuple(np.shape(self.k))} rad/m, {w.shape[-1]} bands, omega {span}, "
+            f"eigenvectors {tuple(np.shape(self.eigenvectors))}, labels: {labels})"
+        )
+
 
 def _negligible(part, whole) -> bool:
     scale = np.abs(whole).max() if np.size(whole) else 0.0

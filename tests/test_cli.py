@@ -70,7 +70,7 @@ def test_bands_csv_in_si_units(tmp_path):
         )
         == 0
     )
-    table = np.loadtxt(data, delimiter=",", skiprows=1)
+    table = _read_csv(data)
     assert table.shape == (20, 4 + 12)
     assert np.allclose(table[:, 4:10] / (2 * np.pi), table[:, 10:])
 
@@ -160,7 +160,7 @@ def _gamma_hz(tmp_path, argv):
         main([*argv, "--models", "none", "--points", "4", "--out", str(out), "--data", str(data)])
         == 0
     )
-    table = np.loadtxt(data, delimiter=",", skiprows=1)
+    table = _read_csv(data)
     n = (table.shape[1] - 4) // 2
     return table[0, 4 + n :]
 
@@ -259,6 +259,12 @@ def test_messages_speak_of_options_not_python():
         check_output_path(__file__, inputs=[__file__])
     msg = command_line_message(str(info.value))
     assert "input file" in msg and "force" not in msg
+
+
+def _read_csv(path):
+    """The numbers of a ``--data`` CSV: ``#`` lines, then one header row."""
+    lines = [line for line in open(path) if not line.startswith("#")]
+    return np.loadtxt(lines[1:], delimiter=",", ndmin=2)
 
 
 def _without_density():

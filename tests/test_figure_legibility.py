@@ -202,6 +202,6 @@ def test_figures_command_also_owns_the_hertz_map(tmp_path):
     from granphon.errors import GranphonError
     from granphon.figures import make_all
 
-    (tmp_path / "simulation_hertz_L.png").write_bytes(b"old")
-    with pytest.raises(GranphonError, match="simulation_hertz_L.png"):
+    (tmp_path / "simulation_hertz_L.png").mkdir()  # checked before any work
+    with pytest.raises(GranphonError, match="simulation_hertz_L.png.*is a directory"):
         make_all(tmp_path, force=False, progress=False)

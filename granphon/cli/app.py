@@ -17,7 +17,7 @@ from collections.abc import Iterator, Sequence
 from .. import __version__
 from ..errors import GranphonError
 
-__all__ = ["SUBCOMMANDS", "build_parser", "main"]
+__all__ = ["SUBCOMMANDS", "HelpFormatter", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``granphon --help`` lists them.
 SUBCOMMANDS = ["bands", "long_wavelength", "simulate", "dos", "mode", "figures"]
@@ -27,6 +27,18 @@ def _commands() -> Iterator[type]:
     """The ``Command`` class of every subcommand module; an import error surfaces."""
     for mod in SUBCOMMANDS:
         yield importlib.import_module(f"granphon.cli.{mod}").Command
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """argparse's defaults in the help, except where there is nothing to show: no
+    ``(default: None)``, no ``(default: False)`` after a flag, and nothing after a
+    help text that states its own default."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if action.default in (None, False, argparse.SUPPRESS) or "default" in text.lower():
+            return text
+        return super()._get_help_string(action)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -48,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
             cmd.name,
             help=cmd.help,
             description=getattr(cmd, "description", cmd.help),
-            formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+            formatter_class=HelpFormatter,
         )
         cmd.add_arguments(p)
         p.add_argument(  # also after the subcommand; SUPPRESS keeps a global --debug

@@ -39,9 +39,11 @@ class Command:
         p.add_argument(
             "--path",
             default=None,
-            help="k-path: special-point string ('GX', 'GXWKGLUWLK', ',' for a jump) "
-            "or 'auto' (the lattice's standard path); default: Gamma-X for fcc/sc, "
-            "Gamma-H for bcc, Gamma-A for hcp",
+            help="k-path: special-point string ('GX', 'GXWKGLUWLK', ',' for a jump; "
+            "ASE's points in your orientation), 'auto' (the lattice's standard path, "
+            "starting at Gamma), or explicit points in fractional reciprocal coordinates "
+            "of the crystal's cell, 'G=0,0,0;X=0.5,0,0.5' (';' between points, '|' for a "
+            "jump); default: Gamma-X for fcc/sc, Gamma-H for bcc, Gamma-A for hcp",
         )
         p.add_argument("--points", type=int, default=300, help="number of k-points")
         add_unit_argument(
@@ -66,7 +68,8 @@ class Command:
         add_output_arguments(
             p,
             "bands.png",
-            "also write the bands as .csv (distance, k, frequency columns, SI) or .json",
+            "also write the bands as .csv (distance, k, frequency columns, SI; '#' lines "
+            "first give the special points: label, distance, k) or .json",
         )
 
     @staticmethod
@@ -89,6 +92,8 @@ class Command:
             names = []  # continuum models describe 3D crystals only
             print(f"no continuum overlay: the packing is {crystal.dimension}D-periodic")
         path = args.path or DEFAULT_PATHS.get(args.lattice.lower(), "auto")
+        if "=" in path:
+            path = explicit_points(path)
         bs = crystal.band_structure(path, args.points)
         if not bs.distance[-1] > 0:
             raise GranphonError(
@@ -113,8 +118,51 @@ class Command:
         return 0
 
 
+def explicit_points(text: str) -> list:
+    """``--path 'G=0,0,0;X=0.5,0,0.5|L=0.5,0.5,0.5;G=0,0,0'`` as the explicit path of
+    :func:`granphon.bands.band_path`: ``(label, fractional point)`` pairs, ``None``
+    at a jump ``|``."""
+    from granphon.errors import GranphonError
+
+    out: list = []
+    fix = "write --path 'G=0,0,0;X=0.5,0,0.5' (fractional reciprocal coordinates)"
+    for j, segment in enumerate(text.split("|")):
+        if j:
+            out.append(None)
+        for item in filter(None, (s.strip() for s in segment.split(";"))):
+            label, sep, coords = item.partition("=")
+            try:
+                point = tuple(float(c) for c in coords.split(","))
+            except ValueError:
+                point = ()
+            if not sep or not label.strip() or len(point) != 3:
+                raise GranphonError(
+                    f"--path: cannot read the point {item!r} of {text!r}: {fix}"
+                ) from None
+            out.append((label.strip(), point))
+    return out
+
+
+def special_point_lines(bs: BandStructure) -> list[str]:
+    """``# special point,...`` lines: each tick's label, its ``distance`` and its
+    Cartesian k (rad/m), so that a plot of the CSV can mark the path."""
+    import numpy as np
+
+    lines = [
+        f"# granphon band structure along {bs.path.path!r}: k in rad/m, omega in rad/s, "
+        "f in Hz; bands connected by eigenvector overlap",
+        "# special point,label,distance_rad_per_m,kx_rad_per_m,ky_rad_per_m,kz_rad_per_m",
+    ]
+    for label, x in zip(bs.tick_labels, bs.ticks, strict=True):
+        i = int(np.argmin(np.abs(bs.distance - x)))
+        k = ",".join(f"{v:.17g}" for v in bs.kpts[i])
+        lines.append(f"# special point,{label},{x:.17g},{k}")
+    return lines
+
+
 def write_data(bs: BandStructure, path: str) -> None:
-    """Write a band structure as CSV (SI: rad/m, rad/s, plus Hz) or JSON (see
+    """Write a band structure as CSV (SI: rad/m, rad/s, plus Hz; ``#`` lines first
+    name the path and its special points, :func:`special_point_lines`) or JSON (see
     :meth:`~granphon.bands.BandStructure.to_dict`); ``path`` is checked beforehand."""
     import numpy as np
 
@@ -126,4 +174,5 @@ def write_data(bs: BandStructure, path: str) -> None:
     header = ["distance_rad_per_m", "kx_rad_per_m", "ky_rad_per_m", "kz_rad_per_m"]
     header += [f"omega{b}_rad_per_s" for b in range(nb)] + [f"f{b}_Hz" for b in range(nb)]
     table = np.column_stack([bs.distance, bs.kpts, bs.omega, bs.frequency])
-    np.savetxt(path, table, delimiter=",", header=",".join(header), comments="")
+    head = "\n".join([*special_point_lines(bs), ",".join(header)])
+    np.savetxt(path, table, delimiter=",", header=head, comments="")

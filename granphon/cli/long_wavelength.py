@@ -16,9 +16,11 @@ class Command:
     description = (
         "For one propagation direction, fit the discrete and continuum dispersion at small k: "
         "acoustic phase speeds c (m/s) and dispersion gamma (omega ~ c k (1 + gamma (ka)^2)), "
-        "and for the rotational branches omega_0 (rad/s) and 320 beta "
-        "(omega ~ omega_0 (1 + beta (ka)^2); FCC along x: -11 (RT), -10 (R)). Default: the "
-        "paper's FCC glass-bead crystal along x. An asterisk marks an unstable model."
+        "and for the rotational branches omega_0 (rad/s) and 320 beta, where beta is the "
+        "curvature of omega = omega_0 (1 + beta (k a)^2) (a: bead diameter) and 320 beta "
+        "the paper's normalisation of it (FCC along x: 320 beta = -11 for RT, -10 for R). "
+        "Default: the paper's FCC glass-bead crystal along x. An asterisk marks an unstable "
+        "model."
     )
 
     @staticmethod

@@ -165,6 +165,24 @@ class LongWavelength:
         """The continuum models compared (in order)."""
         return [m for m in self.branches if m != "discrete"]
 
+    def __str__(self) -> str:
+        """The header line and :meth:`table`: what ``print`` shows."""
+        what = self.description or f"direction {np.round(self.direction, 6).tolist()}"
+        legend = (
+            "acoustic: omega = c q (1 + gamma (q a)^2); optical: omega = omega0 (1 + beta "
+            "(q a)^2), 320 beta in the paper's normalisation (FCC along x: RT -11, R -10)"
+        )
+        head = f"{self.lattice or 'crystal'} along {what}, a = {self.diameter:.4g} m"
+        return f"{head}\n{self.table()}\n{legend}"
+
+    def __repr__(self) -> str:
+        what = self.description or f"direction {np.round(self.direction, 6).tolist()}"
+        return (
+            f"LongWavelength({what}, a = {self.diameter:.4g} m, "
+            f"{len(self.branches['discrete'])} discrete branches, models {self.models}, "
+            f"q a {self.ka.min():.3g} ... {self.ka.max():.3g}; print() it for the table)"
+        )
+
     def table(self, fmt: str = "text") -> str:
         """The comparison table: acoustic speeds ``c`` (m/s) and dispersion ``gamma``
         (``omega ~ c q (1 + gamma (q a)^2)``), optical ``omega_0`` (rad/s) and

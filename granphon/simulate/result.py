@@ -110,6 +110,17 @@ class WavePropagation:
         """Number of samples."""
         return len(self.time)
 
+    def __repr__(self) -> str:
+        sc = self.supercell
+        kick = self.excitation if isinstance(self.excitation, str) else "custom"
+        return (
+            f"WavePropagation(excitation {kick!r}, {sc.n_layers} layers, {sc.n_beads} "
+            f"beads, {self.n_samples} samples every {self.sample_dt:.4g} s (dt "
+            f"{self.dt:.4g} s), layer signals {self.displacement.shape} (m, rad), omega_max "
+            f"{self.omega_max:.4g} rad/s, {'Hertz' if self.nonlinear else 'linear'}, "
+            f"{self.elapsed:.3g} s wall time)"
+        )
+
     @property
     def crystal(self) -> GranularCrystal:
         """The primitive crystal of the supercell."""
