@@ -319,3 +319,12 @@ def test_dos_velocities_and_phonopy_of_a_monolayer():
     ph.run_qpoints(k_to_q(ph, k))
     f = np.sort(ph.get_qpoints_dict()["frequencies"][0]) * 2 * np.pi
     np.testing.assert_allclose(f, np.sort(crystal.omega(k)[0]), rtol=1e-12, atol=1e-9 * f.max())
+
+
+def test_cli_prints_mechanism_warning_as_one_line(tmp_path, capsys):
+    from granphon.cli import main
+
+    assert main(["bands", "monolayer", "--kind", "square", "--out", str(tmp_path / "q.png")]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("granphon bands: warning: 1 zero-frequency")
+    assert ".py:" not in err[0]

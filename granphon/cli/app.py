@@ -12,6 +12,7 @@ import importlib
 import os
 import re
 import sys
+import warnings
 from collections.abc import Iterator, Sequence
 
 from .. import __version__
@@ -146,11 +147,30 @@ def command_line_message(message: str) -> str:
     return message
 
 
+def _warning_printer(prog: str):  # noqa: ANN202
+    """``warnings.showwarning`` for the command line: granphon's own warnings as one
+    paragraph without a file name or source line; others as Python prints them."""
+    from ..errors import GranphonWarning
+
+    default = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001, ANN202
+        if isinstance(category, type) and issubclass(category, GranphonWarning):
+            print(f"{prog}: warning: {message}", file=sys.stderr)
+        else:
+            default(message, category, filename, lineno, file, line)
+
+    return show
+
+
 def _run(args: argparse.Namespace) -> int:
-    """Run the chosen subcommand: every failure becomes one paragraph on stderr."""
+    """Run the chosen subcommand: every failure becomes one paragraph on stderr, and
+    granphon's warnings (mechanisms, long-wave notes) one ``warning:`` line each."""
     prog = f"granphon {args.command}"
     try:
-        return args._run(args) or 0
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_printer(prog)
+            return args._run(args) or 0
     except KeyboardInterrupt:
         if args.debug:
             raise
