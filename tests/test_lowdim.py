@@ -321,10 +321,28 @@ def test_dos_velocities_and_phonopy_of_a_monolayer():
     np.testing.assert_allclose(f, np.sort(crystal.omega(k)[0]), rtol=1e-12, atol=1e-9 * f.max())
 
 
-def test_cli_prints_mechanism_warning_as_one_line(tmp_path, capsys):
-    from granphon.cli import main
+def test_cli_prints_mechanism_warning_as_one_line(tmp_path):
+    """As a shell user sees it (a subprocess): one 'warning:' line, no file name."""
+    import subprocess
+    import sys
 
-    assert main(["bands", "monolayer", "--kind", "square", "--out", str(tmp_path / "q.png")]) == 0
-    err = capsys.readouterr().err.strip().splitlines()
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "granphon",
+            "bands",
+            "monolayer",
+            "--kind",
+            "square",
+            "--out",
+            str(tmp_path / "q.png"),
+        ],  # fmt: skip
+        capture_output=True,
+        text=True,
+        env={**__import__("os").environ, "MPLBACKEND": "Agg"},
+    )
+    assert run.returncode == 0, run.stderr
+    err = run.stderr.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("granphon bands: warning: 1 zero-frequency")
     assert ".py:" not in err[0]
