@@ -431,6 +431,11 @@ WAVE_VECTORS = [
 
 # --- k-paths and band structures (granphon.bands) ----------------------------------------
 PATHS = [
+    (
+        "path-2d-name-on-3d-packing",
+        lambda: _paper().band_structure("GMKG", 10),
+        r"unknown special point.*'M'.*FCC",
+    ),
     ("path-unknown-point", lambda: _paper().band_structure("GQ", 10), r"unknown special"),
     ("path-empty-string", lambda: _paper().band_structure("", 10), r"empty.*'GX'"),
     ("path-trailing-comma", lambda: _paper().band_structure("GX,", 10), r"empty segment"),

@@ -346,3 +346,36 @@ def test_cli_prints_mechanism_warning_as_one_line(tmp_path):
     err = run.stderr.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("granphon bands: warning: 1 zero-frequency")
     assert ".py:" not in err[0]
+
+
+def test_dimer_cluster_has_only_gamma_and_its_stretch_mode():
+    """A 0D cluster of two touching beads: k = 0 only; the stretch mode of two masses m
+    joined by k_n is sqrt(2 k_n / m), and six rigid-body motions are zero."""
+    atoms = Atoms("X2", positions=[[0, 0, 0], [A, 0, 0]], cell=np.eye(3) * 5 * A, pbc=False)
+    crystal = gp.GranularCrystal(gp.make_packing(atoms, diameter=A, density=RHO), PAPER_LAW)
+    assert crystal.dimension == 0
+    omega = np.sort(crystal.omega(np.zeros(3)))
+    assert np.sum(omega < 1e-6 * omega.max()) >= 6
+    assert np.min(np.abs(omega - np.sqrt(2 * KN / M))) < 1e-9 * omega.max()
+    with pytest.raises(gp.GranphonError, match="cluster"):
+        crystal.omega([1.0, 0, 0])
+
+
+def test_two_material_hertz_mindlin():
+    """1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2 and 1/G* = (2-nu1)/G1 + (2-nu2)/G2, written
+    out here; one material gives the same law; on a flat R* = r."""
+    glass, steel = (69e9, 0.3), (200e9, 0.29)
+    law = gp.HertzMindlin(*glass, 2e-3, partner_young=steel[0], partner_poisson=steel[1])
+    e_star = 1 / ((1 - 0.3**2) / 69e9 + (1 - 0.29**2) / 200e9)
+    g1, g2 = 69e9 / (2 * 1.3), 200e9 / (2 * 1.29)
+    g_star = 1 / ((2 - 0.3) / g1 + (2 - 0.29) / g2)
+    np.testing.assert_allclose(law.effective_modulus, e_star, rtol=1e-14)
+    np.testing.assert_allclose(law.shear_ratio, 4 * g_star / e_star, rtol=1e-14)
+    same = gp.HertzMindlin(*glass, 2e-3, partner_young=glass[0], partner_poisson=glass[1])
+    one = gp.HertzMindlin(*glass, 2e-3)
+    np.testing.assert_allclose(same.stiffness(1e-3, 1e-3), one.stiffness(1e-3, 1e-3))
+    np.testing.assert_allclose(one.shear_ratio, 2 * 0.7 / 1.7, rtol=1e-14)
+    k_n = np.cbrt(6 * 2e-3 * e_star**2 * 1e-3)  # flat: R* = r = 1 mm
+    np.testing.assert_allclose(law.wall_stiffness(np.array([1e-3]))[0], k_n, rtol=1e-12)
+    with pytest.raises(gp.GranphonError, match="partner_poisson"):
+        gp.HertzMindlin(*glass, 2e-3, partner_young=200e9)
