@@ -379,3 +379,16 @@ def test_two_material_hertz_mindlin():
     np.testing.assert_allclose(law.wall_stiffness(np.array([1e-3]))[0], k_n, rtol=1e-12)
     with pytest.raises(gp.GranphonError, match="partner_poisson"):
         gp.HertzMindlin(*glass, 2e-3, partner_young=200e9)
+
+
+def test_cli_mode_and_dos_take_low_dimensional_packings(tmp_path):
+    import ase.io
+
+    from granphon.cli import main
+
+    traj = tmp_path / "m.extxyz"
+    args = ["mode", "monolayer", "--substrate", "rigid", "--k", "M", "--branch", "0"]
+    assert main([*args, "--frames", "4", "--out", str(traj)]) == 0
+    frames = ase.io.read(traj, index=":")
+    assert len(frames) == 4 and all(not f.pbc[2] for f in frames)
+    assert main(["dos", "monolayer", "--mesh", "6", "--out", str(tmp_path / "d.png")]) == 0

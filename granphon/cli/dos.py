@@ -14,6 +14,7 @@ from .common import (
     contact_summary,
     crystal_from_args,
 )
+from .crystal import add_boundary_arguments
 from .options import positive
 
 __all__ = ["Command"]
@@ -32,6 +33,7 @@ class Command:
     @staticmethod
     def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
+        add_boundary_arguments(parser)
         p = parser.add_argument_group("mesh and output")
         p.add_argument(
             "--mesh",
@@ -94,7 +96,7 @@ class Command:
             check_option_output("--slowness", args.slowness, args.overwrite, FIGURE_SUFFIXES)
         if len(args.mesh) not in (1, 3):
             raise GranphonError(f"--mesh takes one or three integers, got {args.mesh}")
-        mesh = args.mesh * 3 if len(args.mesh) == 1 else args.mesh
+        mesh = args.mesh[0] if len(args.mesh) == 1 else args.mesh  # one: the periodic axes
         crystal = crystal_from_args(args)
         sigma = None if args.sigma is None else args.sigma / frequency_factor("Hz")
         dos = density_of_states(

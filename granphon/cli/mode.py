@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 
 from .common import add_crystal_arguments, add_output_arguments, crystal_from_args
+from .crystal import add_boundary_arguments
 
 __all__ = ["Command", "parse_triple"]
 
@@ -60,6 +61,7 @@ class Command:
     @staticmethod
     def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
+        add_boundary_arguments(parser)
         m = parser.add_argument_group("mode")
         m.add_argument(
             "--k",
