@@ -14,20 +14,11 @@ for 10^6 k-points (``--memory`` measures the peak with tracemalloc).
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
+from timing import best_of
 
 import granphon as gp
-
-
-def best_of(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def random_k(crystal, nk, seed=0):

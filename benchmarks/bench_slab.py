@@ -19,20 +19,12 @@ import argparse
 import time
 
 import numpy as np
+from timing import best_of
 
 import granphon as gp
 import granphon.kpaths
 from granphon.lowdim import slab
 from granphon.paper import paper_glass
-
-
-def best_of(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def main():

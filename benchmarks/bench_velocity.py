@@ -11,21 +11,12 @@ degenerate-set projection, of order nb^4, took over 1000 times omega).
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
+from timing import best_of
 
 import granphon as gp
 from granphon.velocity import group_velocity
-
-
-def best(f, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:
@@ -37,9 +28,9 @@ def main() -> None:
     big = gp.GranularCrystal(fcc.atoms.repeat((2, 4, 4)), fcc.contact)
     k = np.random.default_rng(5).uniform(-1, 1, (args.kpoints, 3)) * np.pi / 2e-3
     matrices = big.dynamical_matrix(k)
-    t_v = best(lambda: group_velocity(big, k), args.repeat)
-    t_w = best(lambda: big.omega(k), args.repeat)
-    t_e = best(lambda: np.linalg.eigh(matrices), args.repeat)
+    t_v = best_of(lambda: group_velocity(big, k), args.repeat)
+    t_w = best_of(lambda: big.omega(k), args.repeat)
+    t_e = best_of(lambda: np.linalg.eigh(matrices), args.repeat)
     print(f"32-bead FCC supercell, {args.kpoints} k-points, best of {args.repeat}")
     print(f"  group_velocity        {t_v:8.4f} s")
     print(f"  omega                 {t_w:8.4f} s   (velocity / omega = {t_v / t_w:.2f}x)")
