@@ -17,7 +17,14 @@ from numpy.typing import ArrayLike
 
 from .contacts import ContactLaw
 from .errors import GranphonError
-from .packing import _UNIT_HINT, _check_sizes, length_scale, reduced_cell, validate_packing
+from .packing import (
+    _UNIT_HINT,
+    _check_sizes,
+    bead_mass,
+    length_scale,
+    reduced_cell,
+    validate_packing,
+)
 
 __all__ = ["Contacts", "find_contacts"]
 
@@ -43,6 +50,9 @@ class Contacts:
         Stiffnesses (N/m, N m/rad).
     reverse : int array (E,)
         Index of the same contact seen from the other bead.
+    eta_n, eta_s, eta_b, eta_t : float arrays (E,)
+        Dashpots in parallel with the springs (N s/m, N m s/rad); zeros when omitted
+        (lossless).
     """
 
     i: np.ndarray
@@ -57,9 +67,14 @@ class Contacts:
     g_b: np.ndarray
     g_t: np.ndarray
     reverse: np.ndarray
+    eta_n: np.ndarray | None = None
+    eta_s: np.ndarray | None = None
+    eta_b: np.ndarray | None = None
+    eta_t: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         # read-only copies: the crystal caches its dynamical matrix from these arrays
+        fill_dashpots(self, len(self.i))
         for f in fields(self):
             object.__setattr__(self, f.name, _read_only(getattr(self, f.name)))
 
@@ -78,6 +93,14 @@ class Contacts:
     def coordination(self, n_beads: int) -> np.ndarray:
         """Number of contacts of each bead, shape (n_beads,)."""
         return np.bincount(self.i, minlength=n_beads)
+
+
+def fill_dashpots(contacts: object, n: int) -> None:
+    """Set the dashpot fields ``eta_n, eta_s, eta_b, eta_t`` of a frozen contact list
+    that are None to zeros (n,) (lossless)."""
+    for name in DASHPOTS:
+        if getattr(contacts, name) is None:
+            object.__setattr__(contacts, name, np.zeros(n))
 
 
 def _read_only(values: ArrayLike) -> np.ndarray:
@@ -190,8 +213,10 @@ def find_contacts(
     normal = vector / np.linalg.norm(vector, axis=1, keepdims=True)
     r_i, r_j = radius[ii], radius[jj]
     k_n, k_s, g_b, g_t = _law_stiffness(contact, r_i, r_j)
+    mass = bead_mass(atoms)
+    eta = law_dashpots(contact, contact.dashpots(r_i, r_j, mass[ii], mass[jj]), len(ii))
     reverse = np.concatenate([np.arange(m, 2 * m), np.arange(m)])
-    return Contacts(ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse)
+    return Contacts(ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse, *eta)
 
 
 def _check_tolerance(tolerance: object) -> float:
@@ -259,3 +284,30 @@ def _law_stiffness(contact: ContactLaw, r_i: np.ndarray, r_j: np.ndarray) -> lis
             )
         out.append(arr)
     return out
+
+
+#: Names of the four dashpots of a contact (N s/m, N s/m, N m s/rad, N m s/rad).
+DASHPOTS = ("eta_n", "eta_s", "eta_b", "eta_t")
+
+
+def law_dashpots(contact: ContactLaw, values: object, n: int) -> list[np.ndarray]:
+    """The four dashpots ``values`` a law returned (:meth:`ContactLaw.dashpots`), each
+    broadcast to (n,) and checked: finite and ``>= 0``."""
+    law = type(contact).__name__
+    try:
+        values = [np.broadcast_to(np.asarray(v, float), (n,)).copy() for v in values]
+    except (TypeError, ValueError):
+        values = []
+    if len(values) != 4:
+        raise GranphonError(
+            f"{law}.dashpots must return four real values (eta_n, eta_s in N s/m, eta_b, eta_t "
+            "in N m s/rad), one or one per contact"
+        )
+    for name, arr in zip(DASHPOTS, values, strict=True):
+        if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+            bad = float(arr[~np.isfinite(arr) | (arr < 0)][0])
+            raise GranphonError(
+                f"{law}.dashpots returned {name} = {bad!r}: every dashpot must be finite and "
+                ">= 0 (N s/m or N m s/rad); fix the contact law"
+            )
+    return values

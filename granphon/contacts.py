@@ -29,12 +29,13 @@ stiffness is ``B^T K B + A^T G A`` with ``delta = B q``, ``theta = A q``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import GranphonError, check_nonnegative, check_positive
+from .restitution import check_restitution, restitution_eta_n
 
 __all__ = [
     "ContactLaw",
@@ -68,6 +69,21 @@ class ContactLaw:
         on the radii, such as :class:`LinearContact`)."""
         return self.stiffness(r_i, r_i)
 
+    def dashpots(
+        self, r_i: ArrayLike, r_j: ArrayLike, m_i: ArrayLike, m_j: ArrayLike
+    ) -> tuple[np.ndarray, ...]:
+        """Viscous dashpots in parallel with the springs (:mod:`granphon.damping`) of
+        contacts between beads of radii ``r_i``, ``r_j`` (m), masses ``m_i``, ``m_j`` (kg;
+        ``inf`` for a wall): ``eta_n, eta_s`` (N s/m), ``eta_b, eta_t`` (N m s/rad), of the
+        broadcast shape of the arguments.  Default: all zero (lossless)."""
+        shape = np.broadcast(*(np.asarray(v) for v in (r_i, r_j, m_i, m_j))).shape
+        return tuple(np.zeros(shape) for _ in range(4))
+
+    def wall_dashpots(self, r_i: ArrayLike, m_i: ArrayLike) -> tuple[np.ndarray, ...]:
+        """Dashpots of beads of radii ``r_i`` (m) and masses ``m_i`` (kg) on a rigid flat
+        wall (infinite mass), same return as :meth:`dashpots`."""
+        return self.dashpots(r_i, r_i, m_i, np.inf)
+
 
 @dataclass(frozen=True)
 class LinearContact(ContactLaw):
@@ -80,22 +96,50 @@ class LinearContact(ContactLaw):
     g_b, g_t : float
         Rolling and twisting stiffness in N m/rad (``>= 0``; zero is the paper's
         "frictional" case).
+    eta_n, eta_s : float
+        Normal and sliding viscous dashpots in N s/m (``>= 0``), in parallel with
+        ``k_n`` and ``k_s``: the force ``eta . d delta/dt`` of the contact-point
+        relative velocity (:mod:`granphon.damping`).
+    eta_b, eta_t : float
+        Rolling and twisting dashpots in N m s/rad (``>= 0``), on the relative angular
+        velocity.  All zero (default): lossless.
     """
 
     k_n: float
     k_s: float
     g_b: float = 0.0
     g_t: float = 0.0
+    eta_n: float = 0.0
+    eta_s: float = 0.0
+    eta_b: float = 0.0
+    eta_t: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "k_n", check_positive("k_n", self.k_n))
         object.__setattr__(self, "k_s", check_nonnegative("k_s", self.k_s))
         object.__setattr__(self, "g_b", check_nonnegative("g_b", self.g_b))
         object.__setattr__(self, "g_t", check_nonnegative("g_t", self.g_t))
+        units = dict(eta_n="N s/m", eta_s="N s/m", eta_b="N m s/rad", eta_t="N m s/rad")
+        for name, unit in units.items():
+            value = check_nonnegative(f"{name} ({unit})", getattr(self, name))
+            object.__setattr__(self, name, value)
 
     def stiffness(self, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.ndarray, ...]:
         shape = np.broadcast(np.asarray(r_i), np.asarray(r_j)).shape
         return tuple(np.full(shape, v) for v in (self.k_n, self.k_s, self.g_b, self.g_t))
+
+    def dashpots(
+        self, r_i: ArrayLike, r_j: ArrayLike, m_i: ArrayLike, m_j: ArrayLike
+    ) -> tuple[np.ndarray, ...]:
+        """The constant dashpots ``eta_n, eta_s`` (N s/m), ``eta_b, eta_t`` (N m s/rad),
+        broadcast to the shape of the arguments (radii in m, masses in kg)."""
+        shape = np.broadcast(*(np.asarray(v) for v in (r_i, r_j, m_i, m_j))).shape
+        return tuple(np.full(shape, v) for v in (self.eta_n, self.eta_s, self.eta_b, self.eta_t))
+
+    @property
+    def damped(self) -> bool:
+        """True when any dashpot is non-zero."""
+        return any(v > 0 for v in (self.eta_n, self.eta_s, self.eta_b, self.eta_t))
 
     @property
     def shear_ratio(self) -> float:
@@ -109,7 +153,7 @@ class LinearContact(ContactLaw):
 
     def with_rotational(self, g_b: float, g_t: float) -> LinearContact:
         """A copy with rolling/twisting stiffnesses ``g_b, g_t`` in N m/rad."""
-        return LinearContact(self.k_n, self.k_s, g_b, g_t)
+        return replace(self, g_b=g_b, g_t=g_t)
 
 
 def _poisson(value: float) -> float:
@@ -155,6 +199,15 @@ class HertzMindlin(ContactLaw):
         ``2 (1 - nu)/(2 - nu)`` for one material.  For a wall
         (:mod:`granphon.walls`) the partner is a flat, ``R* = r_i``
         (:meth:`wall_stiffness`).
+    restitution : float, optional
+        Coefficient of restitution ``e`` in (0, 1] of LAMMPS's ``damping
+        coeff_restitution`` for the Hertz model: normal dashpot ``eta_n = sqrt(5) zeta
+        sqrt(2/3 m* k_n)`` (N s/m) with ``zeta = -ln e / sqrt(pi^2 + ln^2 e)`` and
+        ``m* = m_i m_j / (m_i + m_j)`` (``m_i`` on a wall); see
+        :mod:`granphon.restitution`.  ``None`` (default) or 1: lossless.
+    tangential_damping : float
+        LAMMPS's ``tangential ... x_gamma_t``: the sliding dashpot is
+        ``eta_s = tangential_damping * eta_n`` (dimensionless, ``>= 0``; default 1).
     """
 
     young: float
@@ -164,6 +217,8 @@ class HertzMindlin(ContactLaw):
     g_t: float = 0.0
     partner_young: float | None = None
     partner_poisson: float | None = None
+    restitution: float | None = None
+    tangential_damping: float = 1.0
 
     def __post_init__(self):
         object.__setattr__(self, "young", check_positive("young (Pa)", self.young))
@@ -182,6 +237,10 @@ class HertzMindlin(ContactLaw):
             young = check_positive("partner_young (Pa)", self.partner_young)
             object.__setattr__(self, "partner_young", young)
             object.__setattr__(self, "partner_poisson", _poisson(self.partner_poisson))
+        if self.restitution is not None:
+            object.__setattr__(self, "restitution", check_restitution(self.restitution))
+        x_gamma_t = check_nonnegative("tangential_damping", self.tangential_damping)
+        object.__setattr__(self, "tangential_damping", x_gamma_t)
 
     def _materials(self) -> tuple[tuple[float, float], tuple[float, float]]:
         one = (self.young, self.poisson)
@@ -226,6 +285,26 @@ class HertzMindlin(ContactLaw):
                 raise GranphonError(f"bead radii {name} must be positive finite numbers (m)")
         k_n = self._k_n(self.effective_radius(r_i, r_j))
         return k_n, self.shear_ratio * k_n, np.full_like(k_n, self.g_b), np.full_like(k_n, self.g_t)
+
+    def dashpots(
+        self, r_i: ArrayLike, r_j: ArrayLike, m_i: ArrayLike, m_j: ArrayLike
+    ) -> tuple[np.ndarray, ...]:
+        """LAMMPS's ``coeff_restitution`` dashpots of the linearised contacts (class
+        docstring): ``eta_n, eta_s`` in N s/m, no rolling or twisting dashpot."""
+        k_n = self.stiffness(r_i, r_j)[0]
+        return self._dashpots(k_n, m_i, m_j)
+
+    def wall_dashpots(self, r_i: ArrayLike, m_i: ArrayLike) -> tuple[np.ndarray, ...]:
+        """The dashpots of beads on a rigid flat (``R* = r_i``, ``m* = m_i``)."""
+        return self._dashpots(self.wall_stiffness(r_i)[0], m_i, np.inf)
+
+    def _dashpots(self, k_n, m_i, m_j):
+        shape = np.broadcast(*(np.asarray(v) for v in (k_n, m_i, m_j))).shape
+        zero = np.zeros(shape)
+        if self.restitution is None:
+            return zero, zero, zero, zero
+        eta_n = np.broadcast_to(restitution_eta_n(self.restitution, k_n, m_i, m_j), shape)
+        return eta_n.copy(), self.tangential_damping * eta_n, zero, zero
 
     def linearize(self, diameter: float) -> LinearContact:
         """The :class:`LinearContact` of two equal beads of ``diameter`` (m)."""

@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike
 
 from .contact_list import Contacts, _check_tolerance, _read_only, find_contacts
 from .contacts import ContactLaw, contact_blocks, cross_matrix
+from .damping import damping_blocks
 from .errors import GranphonError, ReadOnlyError
 from .mechanisms import warn_mechanisms
 from .packing import (
@@ -36,6 +37,7 @@ if TYPE_CHECKING:
     from phonopy import Phonopy
 
     from .bands import BandStructure
+    from .complex_modes import ComplexModes
     from .dos import DensityOfStates
     from .dynamics import DynamicalMatrix, Modes
     from .mechanisms import ZeroModeReport
@@ -88,6 +90,9 @@ class GranularCrystal:
         read-only.
     offsite : ndarray (E, 6, 6)
         Force-constant block of each directed contact ``i -> j``, read-only.
+    damping_onsite, damping_offsite : ndarray (n, 6, 6), (E, 6, 6)
+        The same blocks of the contacts' dashpots (N s/m, N s, N m s/rad; zeros when
+        lossless; :mod:`granphon.damping`), read-only.
     """
 
     def __init__(
@@ -123,6 +128,9 @@ class GranularCrystal:
         init(self, "inertia", _read_only(bead_inertia(own)))
         init(self, "onsite", _read_only(onsite))
         init(self, "offsite", _read_only(H_ij))
+        damping_onsite, damping_offsite = damping_blocks(len(own), contacts, on_walls)
+        init(self, "damping_onsite", _read_only(damping_onsite))
+        init(self, "damping_offsite", _read_only(damping_offsite))
         init(self, "_dyn", None)
         warn_mechanisms(self, stacklevel=3)
 
@@ -248,6 +256,23 @@ class GranularCrystal:
     def omega(self, k: ArrayLike, progress: bool = False) -> np.ndarray:
         """Angular frequencies (rad/s), ascending; ``k`` (..., 3) rad/m -> (..., 6n)."""
         return self.dynamics.omega(k, progress=progress)
+
+    @property
+    def damped(self) -> bool:
+        """True when a contact has a non-zero dashpot (:mod:`granphon.damping`)."""
+        return bool(np.any(self.damping_onsite))
+
+    def damping_matrix(self, k: ArrayLike) -> np.ndarray:
+        """Mass-scaled damping matrix ``C(k)`` in rad/s; ``k`` (..., 3) rad/m -> (..., 6n,
+        6n) complex Hermitian.  See :meth:`DynamicalMatrix.damping_matrix`."""
+        return self.dynamics.damping_matrix(k)
+
+    def complex_omega(self, k: ArrayLike, direction: ArrayLike | None = None) -> ComplexModes:
+        """Complex frequencies, decay rates, quality factors and modes of the damped
+        crystal at ``k`` (..., 3) rad/m; see :func:`granphon.complex_modes.complex_modes`."""
+        from .complex_modes import complex_modes
+
+        return complex_modes(self, k, direction)
 
     def modes(self, k: ArrayLike, direction: ArrayLike | None = None) -> Modes:
         """Frequencies, eigenvectors and mode character at ``k`` (..., 3) rad/m; see

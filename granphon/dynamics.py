@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike
 
 from .character import classify, mode_character, mode_directions, mode_labels
 from .errors import GranphonError
+from .fourier import BlochSum
 from .spacegroup import inversion_permutation
 
 if TYPE_CHECKING:
@@ -154,6 +155,27 @@ def _negligible(part, whole) -> bool:
     return not np.size(part) or np.abs(part).max() <= 1e-12 * scale
 
 
+def _real_form(bloch: BlochSum, V: np.ndarray, probe: np.ndarray) -> tuple | None:
+    """The flattened cos, sin and on-site matrices of the real symmetric ``V^H X(k) V``
+    of a Bloch sum (:class:`DynamicalMatrix`), or None if it is not real at the
+    ``probe`` wave vectors (rad/m)."""
+    size = bloch.size
+
+    def rotate(flat):  # V^H M V for rows of flattened (size, size) matrices
+        M = flat.reshape(-1, size, size)
+        return (V.conj().T @ M @ V).reshape(len(M), size * size)
+
+    real, sin = rotate(bloch.real), rotate(1j * bloch.imag)
+    onsite = rotate(bloch.onsite_flat[None])[0]
+    # single terms may be complex; their sum is real for every k (checked here on
+    # random k), so the real parts of the terms add up to the matrix
+    th = probe @ bloch.vectors.T
+    total = np.cos(th) @ real + np.sin(th) @ sin + onsite
+    if not _negligible(total.imag, total.real):
+        return None
+    return real.real.copy(), sin.real.copy(), onsite.real.copy()
+
+
 class DynamicalMatrix:
     """Batched ``D(k)`` of a :class:`~granphon.GranularCrystal`.
 
@@ -171,51 +193,24 @@ class DynamicalMatrix:
     """
 
     def __init__(self, crystal: GranularCrystal) -> None:
-        c = crystal.contacts
-        n = crystal.n_beads
-        s = 1.0 / np.sqrt(crystal.mass_vector.reshape(n, 6))
-        self.n_beads = n
+        self.n_beads = n = crystal.n_beads
         self.check_wave_vectors = crystal.check_wave_vectors
-        self.onsite = crystal.onsite * s[:, :, None] * s[:, None, :]
-        blocks = crystal.offsite * s[c.i][:, :, None] * s[c.j][:, None, :]
-        # each contact once ("forward" half of the directed list): the block at (i, j) is
-        # exp(i k.b) H and at (j, i) its Hermitian conjugate, so with exp(i k.b) = cos + i sin
-        #   Re D += cos (H at (i, j), H^T at (j, i)),  Im D += sin (H at (i, j), -H^T at (j, i))
-        fwd = np.flatnonzero(np.arange(len(c.i)) < c.reverse)
-        i, j, H = c.i[fwd], c.j[fwd], blocks[fwd]
-        U, size = len(fwd), 6 * n
-        a, b = np.divmod(np.arange(36), 6)
-
-        def dest(row_bead, col_bead):  # flat positions in the (6n, 6n) matrix, (len, 36)
-            return (6 * row_bead[:, None] + a) * size + 6 * col_bead[:, None] + b
-
-        self._onsite = np.zeros(size * size)
-        self._onsite[dest(np.arange(n), np.arange(n)).ravel()] = self.onsite.reshape(-1)
-        rows = np.repeat(np.arange(U), 36)
-        r = np.concatenate([rows, rows])
-        cols = np.concatenate([dest(i, j).ravel(), dest(j, i).ravel()])
-        Ht = H.transpose(0, 2, 1).reshape(-1)
-        self._dense = U * size * size <= 4_000_000
-        mats = []
-        for sign in (1.0, -1.0):
-            data = np.concatenate([H.reshape(-1), sign * Ht])
-            if self._dense:
-                m = np.zeros((U, size * size))
-                np.add.at(m, (r, cols), data)
-            else:
-                import scipy.sparse as sp
-
-                m = sp.csr_array((data, (r, cols)), shape=(U, size * size))
-            mats.append(m)
-        self._real, self._imag = mats
-        self._vectors = c.vector[fwd]
+        self._sum = bloch = BlochSum(crystal, crystal.onsite, crystal.offsite)
+        self.onsite, self._dense, self._vectors = bloch.onsite, bloch.dense, bloch.vectors
+        self._real, self._imag, self._onsite = bloch.real, bloch.imag, bloch.onsite_flat
+        self._damping = (
+            BlochSum(crystal, crystal.damping_onsite, crystal.damping_offsite)
+            if crystal.damped
+            else None
+        )
         # Inversion symmetry x -> -x + t maps bead i to pi(i) and turns u (polar) into -u,
         # w (axial) into w: D(k)^* = D(-k) = P D(k) P with P = perm (x) diag(-1, -1, -1, 1,
         # 1, 1), a real symmetric involution.  With P = Q diag(+-1) Q^T and
         # V = Q diag(1 or i), V^H D(k) V is real symmetric for every k (the antiunitary
         # P K squares to one), so the real eigensolver -- several times faster than the
         # complex one -- gives the same omega.  For a Bravais packing V = diag(i for u, 1
-        # for w): rotations move a quarter period out of phase with displacements.
+        # for w): rotations move a quarter period out of phase with displacements.  The
+        # damping matrix C(k) has the same blocks structure, hence the same real form.
         self.real_form = False
         perm = inversion_permutation(crystal.atoms) if self._dense else None
         if perm is not None:
@@ -223,23 +218,12 @@ class DynamicalMatrix:
             P = np.kron(np.eye(n)[perm], R)  # block (pi(i), i) = R
             evals, Q = np.linalg.eigh(P)
             V = Q * np.where(evals > 0, 1.0, 1j)
-
-            def rotate(flat):  # Re(V^H M V) for rows of flattened (size, size) matrices
-                M = flat.reshape(-1, size, size)
-                return (V.conj().T @ M @ V).reshape(len(M), size * size)
-
-            real = rotate(self._real)
-            sin = rotate(1j * self._imag)
-            onsite = rotate(self._onsite[None])[0]
-            # single terms may be complex; their sum is real for every k (checked here on
-            # random k), so the real parts of the terms add up to the matrix
             probe = np.random.default_rng(0).normal(size=(8, 3)) @ crystal.reciprocal_cell
-            th = probe @ self._vectors.T
-            total = np.cos(th) @ real + np.sin(th) @ sin + onsite
-            if _negligible(total.imag, total.real):
+            forms = [_real_form(b, V, probe) for b in (bloch, self._damping) if b is not None]
+            if all(f is not None for f in forms):
                 self.real_form = True
-                self._real_cos, self._real_sin = real.real.copy(), sin.real.copy()
-                self._real_onsite = onsite.real.copy()
+                self._real_cos, self._real_sin, self._real_onsite = forms[0]
+                self._damping_real = forms[1] if len(forms) > 1 else None
                 self._V = V
         self.scale = float(np.max(np.abs(np.diagonal(self.onsite, axis1=1, axis2=2))))
 
@@ -257,55 +241,45 @@ class DynamicalMatrix:
             raise GranphonError(f"unknown form {form!r}: use one of {', '.join(FORMS)}")
         return form == "solver" and self.real_form
 
-    def _weights(self, k: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
-        """Weights of the cos and sin block matrices in the ``order``-th k-derivative of
-        ``D``: ``d^n/dk^n`` of ``cos(k.b)``, ``sin(k.b)`` (``b`` branch vectors), for k
-        (N, 3) -> two (N * 3**order, U) arrays (rows: k, then Cartesian components)."""
-        b = self._vectors
-        # k . b written out: BLAS is slow for these skinny products
-        theta = k[:, 0:1] * b[:, 0] + k[:, 1:2] * b[:, 1] + k[:, 2:3] * b[:, 2]
-        cos, sin = np.cos(theta), np.sin(theta)
-        cos, sin = ((cos, sin), (-sin, cos), (-cos, -sin))[order]
+    def _build(
+        self, k: np.ndarray, order: int = 0, real: bool = False, damping: bool = False
+    ) -> np.ndarray:
+        """The ``order``-th k-derivative of ``D`` (``damping``: of ``C``; ``real``: of the
+        real symmetric form) for k (N, 3) -> (N, 3 (order times), 6n, 6n)."""
+        bloch = self._damping if damping else self._sum
+        if not real:
+            return bloch.build(k, order)
+        cos, sin = self._sum.weights(k, order)
+        times = self._sum.times
+        m_cos, m_sin, m_onsite = (
+            self._damping_real if damping else (self._real_cos, self._real_sin, self._real_onsite)
+        )
+        out = times(cos, m_cos) + times(sin, m_sin)
         if order == 0:
-            return cos, sin
-        moment = b.T if order == 1 else (b.T[:, None, :] * b.T[None, :, :]).reshape(9, -1)
-        U = len(b)
-        return (cos[:, None] * moment).reshape(-1, U), (sin[:, None] * moment).reshape(-1, U)
-
-    @staticmethod
-    def _times(weights: np.ndarray, blocks) -> np.ndarray:
-        """``weights @ blocks``: (R, U) with a dense or sparse (U, size^2) -> (R, size^2)."""
-        if isinstance(blocks, np.ndarray):
-            return weights @ blocks
-        return np.asarray((blocks.T @ weights.T).T)
-
-    def _build(self, k: np.ndarray, order: int = 0, real: bool = False) -> np.ndarray:
-        """The ``order``-th k-derivative of ``D`` (``real``: of the real symmetric form)
-        for k (N, 3) -> (N, 3 (order times), 6n, 6n)."""
-        cos, sin = self._weights(k, order)
-        if real:
-            out = self._times(cos, self._real_cos) + self._times(sin, self._real_sin)
-            if order == 0:
-                out += self._real_onsite
-        else:
-            re = self._times(cos, self._real)
-            if order == 0:
-                re += self._onsite
-            out = np.empty(re.shape, complex)
-            out.real = re
-            out.imag = self._times(sin, self._imag)
+            out += m_onsite
         return out.reshape((len(k),) + (3,) * order + (self.size, self.size))
 
-    def _batched(self, k: ArrayLike, order: int, form: str) -> np.ndarray:
+    def _batched(self, k: ArrayLike, order: int, form: str, damping: bool = False) -> np.ndarray:
         real = self._real_solver(form)
         k = self.check_wave_vectors(as_kpoints(k))
         flat = k.reshape(-1, 3)
         tail = (3,) * order + (self.size, self.size)
-        out = np.empty((len(flat),) + tail, float if real else complex)
+        out = np.zeros((len(flat),) + tail, float if real else complex)
+        if damping and self._damping is None:
+            return out.reshape(k.shape[:-1] + tail)  # lossless: C = 0
         step = max(1, self._chunk() // 3**order)
         for start in range(0, len(flat), step):
-            out[start : start + step] = self._build(flat[start : start + step], order, real)
+            kk = flat[start : start + step]
+            out[start : start + step] = self._build(kk, order, real, damping)
         return out.reshape(k.shape[:-1] + tail)
+
+    def damping_matrix(self, k: ArrayLike, form: str = "complex") -> np.ndarray:
+        """The mass-scaled damping matrix ``C(k)`` in rad/s (Hermitian, the Bloch sum
+        of the dashpot blocks, :mod:`granphon.fourier`; zeros when lossless): the
+        plane-wave equation of motion is ``(-omega^2 - i omega C(k) + D(k)) Q = 0``.
+        ``k`` (..., 3) rad/m -> (..., 6n, 6n); ``form`` as in :meth:`matrix` (the same
+        gauge ``V``)."""
+        return self._batched(k, 0, form, damping=True)
 
     def matrix(self, k: ArrayLike, form: str = "complex") -> np.ndarray:
         """The dynamical matrix ``D(k)`` in (rad/s)^2 (module docstring).

@@ -31,8 +31,10 @@ import numpy as np
 from ase import Atoms
 from numpy.typing import ArrayLike
 
+from .contact_list import fill_dashpots, law_dashpots
 from .contacts import ContactLaw, contact_blocks
 from .errors import GranphonError
+from .packing import bead_mass
 
 __all__ = ["Wall", "WallContacts", "find_wall_contacts", "wall_blocks"]
 
@@ -108,6 +110,9 @@ class WallContacts:
         Bead radii (m).
     k_n, k_s, g_b, g_t : float arrays (W,)
         Stiffnesses (N/m, N m/rad).
+    eta_n, eta_s, eta_b, eta_t : float arrays (W,)
+        Dashpots (N s/m, N m s/rad) of the law's :meth:`~ContactLaw.wall_dashpots` (the
+        wall has infinite mass); zeros when omitted.
     """
 
     bead: np.ndarray
@@ -118,6 +123,13 @@ class WallContacts:
     k_s: np.ndarray
     g_b: np.ndarray
     g_t: np.ndarray
+    eta_n: np.ndarray | None = None
+    eta_s: np.ndarray | None = None
+    eta_b: np.ndarray | None = None
+    eta_t: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        fill_dashpots(self, len(self.bead))
 
     def __len__(self) -> int:
         return len(self.bead)
@@ -181,10 +193,12 @@ def find_wall_contacts(
     wall = np.concatenate(owners)
     normal = -np.stack([walls[w].normal for w in wall])
     r_i = radius[bead]
-    stiff = [np.zeros(len(bead)) for _ in range(4)]
+    stiff = [np.zeros(len(bead)) for _ in range(8)]
+    mass = bead_mass(atoms)[bead]
     for w, law in enumerate(laws):
         sel = wall == w
-        for out, value in zip(stiff, law.wall_stiffness(r_i[sel]), strict=True):
+        eta = law_dashpots(law, law.wall_dashpots(r_i[sel], mass[sel]), int(sel.sum()))
+        for out, value in zip(stiff, [*law.wall_stiffness(r_i[sel]), *eta], strict=True):
             out[sel] = value
     return WallContacts(bead, wall, normal, r_i, *stiff)
 

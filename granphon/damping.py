@@ -1,0 +1,66 @@
+"""Damped contacts: the real-space damping blocks of a crystal.
+
+Each contact carries viscous dashpots in parallel with its springs (the contact law's
+:meth:`~granphon.contacts.ContactLaw.dashpots`): ``eta_n, eta_s`` (N s/m) on the
+normal and tangential parts of the contact-point relative velocity ``d delta/dt``,
+``eta_b, eta_t`` (N m s/rad) on the rolling and twisting parts of the relative angular
+velocity ``d theta/dt``.  The dashpots see the same kinematics as the springs (paper,
+eqs. ``eqforce``, ``eqmoment``, ``eqmotrot``), so their 6x6 blocks are
+:func:`granphon.contacts.contact_blocks` with the dashpots in place of the stiffnesses,
+and a bead on a wall (infinite mass) gets the on-site block only
+(:mod:`granphon.walls`).  The equation of motion in real space is
+
+    M q'' + C q' + K q = 0,
+
+with ``C`` assembled from these blocks as ``K`` from the force constants; plane waves
+``q ~ exp(i (k.x - omega t))`` give ``(-omega^2 - i omega C(k) + D(k)) Q = 0`` in
+mass-scaled form (:meth:`granphon.dynamics.DynamicalMatrix.damping_matrix`,
+:mod:`granphon.complex_modes`).  A decaying wave has ``Im omega < 0``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .contact_list import Contacts
+from .contacts import contact_blocks
+from .walls import WallContacts
+
+__all__ = ["damping_blocks", "wall_damping_blocks"]
+
+
+def damping_blocks(
+    n_beads: int, contacts: Contacts, wall_contacts: WallContacts
+) -> tuple[np.ndarray, np.ndarray]:
+    """Real-space damping blocks of a crystal (module docstring).
+
+    Parameters
+    ----------
+    n_beads : int
+        Number of beads in the cell.
+    contacts : Contacts
+        Directed contact list with its dashpots ``eta_n, eta_s, eta_b, eta_t``.
+    wall_contacts : WallContacts
+        Bead-wall contacts with their dashpots.
+
+    Returns
+    -------
+    onsite : ndarray (n_beads, 6, 6)
+        Damping of each bead with itself (N s/m, N s, N m s/rad).
+    offsite : ndarray (E, 6, 6)
+        Damping block of each directed contact ``i -> j``: the generalised force on
+        ``i`` is ``-(C_ii q_i' + C_ij q_j')``.  Both zero when lossless.
+    """
+    c = contacts
+    C_ii, C_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.eta_n, c.eta_s, c.eta_b, c.eta_t)
+    onsite = np.zeros((n_beads, 6, 6))
+    np.add.at(onsite, c.i, C_ii)
+    np.add.at(onsite, wall_contacts.bead, wall_damping_blocks(wall_contacts))
+    return onsite, C_ij
+
+
+def wall_damping_blocks(wc: WallContacts) -> np.ndarray:
+    """On-site damping blocks (W, 6, 6) of bead-wall contacts (N s/m, N s, N m s/rad):
+    the ``H_ii`` of :func:`granphon.contacts.contact_blocks` with the dashpots."""
+    C_ii, _ = contact_blocks(wc.normal, wc.r_i, wc.r_i, wc.eta_n, wc.eta_s, wc.eta_b, wc.eta_t)
+    return C_ii
