@@ -135,3 +135,111 @@ def test_hertz_restitution_dashpots_match_lammps_formula():
     )
     lossless = gp.HertzMindlin(69e9, 0.3, 2e-3, restitution=1.0)
     assert not gp.GranularCrystal(_fcc(), lossless).damped
+
+
+# --- time domain: the simulator and the LAMMPS writer ---------------------------------
+def _damped_paper_crystal():
+    base = gp.paper.paper_contact(rel=0.1)
+    law = gp.LinearContact(
+        base.k_n, base.k_s, base.g_b, base.g_t, eta_n=0.1, eta_s=0.05, eta_b=1e-8, eta_t=1e-8
+    )
+    return gp.GranularCrystal(gp.paper_crystal().atoms, law)
+
+
+@pytest.mark.parametrize("branch", [2, 5])  # L (Q ~ 9) and R (Q ~ 4) at k = 3 (2 pi / L)
+def test_simulated_bloch_mode_decays_at_minus_im_omega(branch):
+    """One damped Bloch mode of the layered supercell, started from its complex
+    eigenvector (q = Re Q e^{ik.x}, v = Re -i omega Q e^{ik.x}), integrated by the
+    damped leapfrog: the envelope of its layer-averaged Fourier component decays at
+    -Im omega of complex_omega (2 % asked; the centred scheme gives ~1e-3)."""
+    from granphon.simulate import InitialState, layered_supercell, wave_propagation
+
+    crystal = _damped_paper_crystal()
+    sc = layered_supercell(crystal, 20, (1, 1), (1, 0, 0))
+    k = np.array([2 * np.pi * 3 / sc.length, 0, 0])
+    modes = crystal.complex_omega(k, direction=(1, 0, 0))
+    Q = modes.eigenvectors[:, branch] / np.sqrt(crystal.mass_vector)
+    wave = Q[None, :] * np.exp(1j * sc.positions @ k)[:, None] * 1e-9
+    start = InitialState((wave).real, (-1j * modes.omega[branch] * wave).real)
+    run = wave_propagation(crystal, start, 20, (1, 1), n_samples=256, sample_dt=2e-7)
+    layers = np.concatenate([run.displacement, run.rotation], -1)
+    x = np.arange(20) * sc.layer_spacing
+    amp = np.linalg.norm(np.einsum("tlc,l->tc", layers, np.exp(-1j * k[0] * x)), axis=1)
+    keep = amp > 1e-6 * amp[0]
+    decay = -np.polyfit(run.time[keep], np.log(amp[keep]), 1)[0]
+    np.testing.assert_allclose(decay, modes.decay_rate[branch], rtol=0.02)
+    energy = run.energy.total
+    assert np.all(np.diff(energy) < 0)  # energy decays as exp(-2 decay t)
+    np.testing.assert_allclose(
+        np.log(energy[-1] / energy[0]), -2 * modes.decay_rate[branch] * run.time[-1], rtol=0.02
+    )
+
+
+def _lammps_response(coef, r_i, r_j, n_ij, v_i, v_j):
+    """LAMMPS's damping forces (damping velocity, linear_history x_gamma_t, sds gamma)
+    act on the relative velocities as its springs act on the displacements of one unit
+    time step (tests/test_lammps.py), with the damping coefficients as stiffnesses."""
+    from test_lammps import lammps_contact_response
+
+    as_springs = dataclasses.replace(
+        coef,
+        k_n=coef.eta_n,
+        k_t=coef.x_gamma_t * coef.eta_n,
+        k_roll=coef.gamma_roll,
+        k_twist=coef.gamma_twist,
+    )
+    return lammps_contact_response(as_springs, r_i, r_j, n_ij, v_i, v_j)
+
+
+def test_lammps_damping_coefficients_reproduce_the_damping_blocks():
+    from granphon import lammps
+
+    crystal = _damped_paper_crystal()
+    (coef,) = lammps.granular_coefficients(crystal)
+    law = crystal.contact
+    assert coef.eta_n == law.eta_n and coef.x_gamma_t == pytest.approx(law.eta_s / law.eta_n)
+    assert coef.gamma_roll == pytest.approx(16 * law.eta_b / A**2, rel=1e-14)
+    con = crystal.contacts
+    C_ij = crystal.damping_offsite
+    rng = np.random.default_rng(5)
+    for e in range(len(con)):
+        v_i, v_j = rng.normal(size=6), rng.normal(size=6)
+        got = _lammps_response(coef, con.r_i[e], con.r_j[e], con.normal[e], v_i, v_j)
+        # the on-site block of one contact: the crystal's on-site block is the sum
+        want_ii = gp.contacts.contact_blocks(
+            con.normal[e : e + 1],
+            con.r_i[e : e + 1],
+            con.r_j[e : e + 1],
+            *(getattr(con, n)[e : e + 1] for n in ("eta_n", "eta_s", "eta_b", "eta_t")),
+        )[0][0]
+        want = -(want_ii @ v_i + C_ij[e] @ v_j)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+
+
+def test_lammps_script_writes_the_damping_keyword(tmp_path):
+    from granphon import lammps
+
+    crystal = _damped_paper_crystal()
+    lammps.write_lammps(crystal, tmp_path, n_layers=8, n_samples=16)
+    script = (tmp_path / "in.granphon").read_text()
+    (line,) = [ln for ln in script.splitlines() if ln.startswith("pair_coeff")]
+    words = line.split()
+    assert words[3:6] == ["hooke", repr(crystal.contact.k_n), repr(0.1)]
+    i = words.index("linear_history")
+    assert float(words[i + 2]) == pytest.approx(0.5)
+    assert float(words[words.index("rolling") + 3]) == pytest.approx(16 * 1e-8 / A**2)
+    assert float(words[words.index("twisting") + 3]) == pytest.approx(1e-8)
+    assert words[-2:] == ["damping", "velocity"]
+    # the restitution law: LAMMPS's coeff_restitution dashpot at the static overlap
+    hertz = gp.HertzMindlin(69e9, 0.3, 2e-3, restitution=0.9)
+    (coef,) = lammps.granular_coefficients(gp.GranularCrystal(_fcc(), hertz))
+    assert coef.eta_n == pytest.approx(float(hertz.dashpots(A / 2, A / 2, M, M)[0]))
+    assert coef.x_gamma_t == pytest.approx(1.0)
+
+
+def test_lammps_export_refuses_sliding_damping_without_normal_damping():
+    from granphon import lammps
+
+    crystal = gp.GranularCrystal(_fcc(), gp.LinearContact(KN, KS, eta_s=0.1))
+    with pytest.raises(gp.GranphonError, match="x_gamma_t"):
+        lammps.granular_coefficients(crystal)

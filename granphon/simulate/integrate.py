@@ -43,10 +43,15 @@ class LinearKernel:
     scale : float
         Factor folded into the weights (``dt^2`` in s^2 for the leapfrog, 1 for plain
         accelerations in m/s^2 and rad/s^2).
+    blocks : (ndarray (n, 6, 6), ndarray (E, 6, 6)), optional
+        Other real-space blocks of the crystal's contact list to apply instead of the
+        force constants, e.g. its dashpots ``(damping_onsite, damping_offsite)``
+        (:mod:`granphon.simulate.damped`).
     """
 
-    def __init__(self, supercell, scale: float = 1.0):
+    def __init__(self, supercell, scale: float = 1.0, blocks: tuple | None = None):
         cr = supercell.crystal
+        onsite, offsite = (cr.onsite, cr.offsite) if blocks is None else blocks
         self.n_basis = cr.n_beads
         self.n_cells = supercell.n_cells
         self.n_beads = supercell.n_beads
@@ -55,7 +60,7 @@ class LinearKernel:
         self.chunks = []
         for b in range(self.n_basis):
             ids = supercell.contact_ids[b]
-            blocks = np.concatenate([cr.onsite[b][None], cr.offsite[ids]], 0)  # (1+C, 6, 6)
+            blocks = np.concatenate([onsite[b][None], offsite[ids]], 0)  # (1+C, 6, 6)
             # row-vector form: f_row = -sum_c q_c @ H_c^T
             W = -np.ascontiguousarray(blocks.transpose(0, 2, 1)).reshape(-1, 6)
             self.weights.append(W * (scale * minv[b])[None, :])

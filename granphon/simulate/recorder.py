@@ -16,11 +16,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .integrate import LinearKernel
+from .integrate import HertzKernel, LinearKernel
 from .result import EnergyHistory
 
 if TYPE_CHECKING:
-    from .integrate import HertzKernel
     from .supercell import LayeredSupercell
 
 __all__ = ["LayerMeans", "Recorder"]
@@ -76,9 +75,11 @@ class Recorder:
     state : ndarray (3, N, 6)
         The integrator's ``(q, s, a)`` (module docstring), read in place at every
         :meth:`record`.
-    hertz : HertzKernel, optional
+    hertz : HertzKernel or LinearKernel, optional
         The nonlinear kernel when the run integrates Hertz's law: the potential energy
-        then adds its correction energy, and :attr:`shadow` is NaN.
+        then adds its correction energy, and :attr:`shadow` is NaN.  For a damped run
+        (``a`` then holds the damping kick too, :mod:`granphon.simulate.damped`) the
+        elastic kernel: the potential energy is computed from ``q`` alone.
 
     Attributes
     ----------
@@ -151,7 +152,7 @@ class Recorder:
         # einsum, not np.dot: a multi-threaded BLAS ddot is slow on a busy machine
         qa = float(np.einsum("i,i->", self._mass * self._a_linear.reshape(-1), q.reshape(-1)))
         e = -0.5 * qa / self.dt**2
-        for b in range(hertz.n_basis):
+        for b in range(hertz.n_basis if isinstance(hertz, HertzKernel) else 0):
             x = hertz.overlap_change(b, lin.buffers[b], hertz.x[b])
             e += 0.5 * float(np.sum(hertz.correction_energy(b, x)))
         return e

@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 
 from ..contacts import HertzMindlin
 from ..errors import GranphonError, check_int, check_positive
+from .damped import DampedKernel
 from .excitation import InitialState, check_excitation, initial_state
 from .integrate import HertzKernel, LinearKernel
 from .recorder import Recorder
@@ -242,9 +243,15 @@ def wave_propagation(
     hertz = _hertz_law(crystal, nonlinear)
     kernel = LinearKernel(sc, dt**2) if hertz is None else HertzKernel(sc, hertz, dt**2)
     q0, v0 = initial_state(excitation, sc, amplitude, polarization, omega_max)
-    state = _start(kernel, q0, v0, dt)
+    if crystal.damped:  # dashpots: granphon.simulate.damped (the lossless path is unchanged)
+        elastic = kernel
+        kernel = DampedKernel(elastic, sc, dt)
+        state = kernel.start(q0, v0)
+    else:
+        elastic = None if hertz is None else kernel
+        state = _start(kernel, q0, v0, dt)
     try:
-        recorder = Recorder(sc, n_samples, dt, state, None if hertz is None else kernel)
+        recorder = Recorder(sc, n_samples, dt, state, elastic)
     except MemoryError:
         gib = 2 * n_samples * sc.n_layers * 6 * 8 / 2**30
         raise GranphonError(

@@ -10,6 +10,19 @@ linear_history / sds sub-models; paper, eqs. ``eqforce``, ``eqmoment``)::
     g_t (N m/rad)                    twisting sds  k_twist = g_t  gamma_tw=0  mu
     (no dissipation)                 damping velocity   (with eta_n = 0)
 
+and for damped contacts (:mod:`granphon.damping`; ``damping velocity`` makes LAMMPS's
+normal damping prefactor the ``hooke`` coefficient itself, in N s/m, and the tangential
+one ``x_gamma_t`` times it, gran_sub_mod_damping.cpp, gran_sub_mod_tangential.cpp)::
+
+    eta_n (N s/m)                    hooke  k_n  eta_n        damping velocity
+    eta_s (N s/m)                    linear_history  x_gamma_t = eta_s / eta_n
+    eta_b (N m s/rad)                rolling sds  gamma_r = eta_b / R_eff^2
+    eta_t (N m s/rad)                twisting sds  gamma_tw = eta_t
+
+The dashpots are the linearised ones of the crystal's law, also for a
+:class:`~granphon.HertzMindlin` with ``restitution`` (LAMMPS's ``coeff_restitution``
+evaluated at the static overlap): the script runs the linearised model, as without loss.
+
 with ``R_eff = r_i r_j / (r_i + r_j)`` and ``mu`` = :data:`NO_SLIP_FRICTION`.
 
 A rigid wall (:mod:`granphon.walls`) maps onto ``fix wall/gran granular`` with the same
@@ -76,6 +89,14 @@ class GranularCoefficients:
         is ``k_twist n.(theta_i - theta_j)``.
     friction : float
         Coulomb coefficient used for sliding, rolling and twisting (no slip).
+    eta_n : float
+        Normal damping (``hooke``'s second coefficient with ``damping velocity``), N s/m.
+    x_gamma_t : float
+        ``linear_history``'s tangential damping, a multiple of ``eta_n`` (dimensionless).
+    gamma_roll : float
+        ``sds`` rolling damping ``eta_b / R_eff^2`` (N s/m).
+    gamma_twist : float
+        ``sds`` twisting damping ``eta_t`` (N m s/rad).
     """
 
     type_i: int
@@ -87,6 +108,10 @@ class GranularCoefficients:
     k_roll: float
     k_twist: float
     friction: float = NO_SLIP_FRICTION
+    eta_n: float = 0.0
+    x_gamma_t: float = 0.0
+    gamma_roll: float = 0.0
+    gamma_twist: float = 0.0
 
     @property
     def effective_radius(self) -> float:
@@ -103,11 +128,14 @@ class GranularCoefficients:
         ``pair_coeff`` and ``fix wall/gran granular``."""
         num = lammps_number
         mu = num(self.friction)
-        line = f"hooke {num(self.k_n)} 0.0 tangential linear_history {num(self.k_t)} 0.0 {mu}"
-        if self.k_roll > 0:
-            line += f" rolling sds {num(self.k_roll)} 0.0 {mu}"
-        if self.k_twist > 0:
-            line += f" twisting sds {num(self.k_twist)} 0.0 {mu}"
+        line = (
+            f"hooke {num(self.k_n)} {num(self.eta_n)} tangential linear_history "
+            f"{num(self.k_t)} {num(self.x_gamma_t)} {mu}"
+        )
+        if self.k_roll > 0 or self.gamma_roll > 0:
+            line += f" rolling sds {num(self.k_roll)} {num(self.gamma_roll)} {mu}"
+        if self.k_twist > 0 or self.gamma_twist > 0:
+            line += f" twisting sds {num(self.k_twist)} {num(self.gamma_twist)} {mu}"
         return line + " damping velocity"
 
 
@@ -161,13 +189,15 @@ def granular_coefficients(crystal: GranularCrystal) -> list[GranularCoefficients
         ``g_b -> sds rolling (g_b / R_eff^2)``, ``g_t -> sds twisting``.
     """
     check_crystal(crystal)
-    _, type_d = bead_types(crystal.atoms.arrays["diameter"])
+    types, type_d = bead_types(crystal.atoms.arrays["diameter"])
+    type_m = crystal.mass[[int(np.argmax(types == t + 1)) for t in range(len(type_d))]]
     out = []
     for ti in range(len(type_d)):
         for tj in range(ti, len(type_d)):
             r_i, r_j = type_d[ti] / 2, type_d[tj] / 2
             k_n, k_s, g_b, g_t = (float(v) for v in crystal.contact.stiffness(r_i, r_j))
             r_eff = r_i * r_j / (r_i + r_j)
+            eta = crystal.contact.dashpots(r_i, r_j, type_m[ti], type_m[tj])
             out.append(
                 GranularCoefficients(
                     ti + 1,
@@ -178,9 +208,26 @@ def granular_coefficients(crystal: GranularCrystal) -> list[GranularCoefficients
                     k_t=k_s,
                     k_roll=g_b / r_eff**2,
                     k_twist=g_t,
+                    **_damping(*(float(v) for v in eta), r_eff),
                 )
             )
     return out
+
+
+def _damping(eta_n: float, eta_s: float, eta_b: float, eta_t: float, r_eff: float) -> dict:
+    """LAMMPS's damping coefficients of the dashpots (N s/m, N m s/rad; module
+    docstring) with the effective radius ``r_eff`` (m)."""
+    if eta_s > 0 and eta_n == 0:
+        raise GranphonError(
+            f"LAMMPS's tangential damping is a multiple x_gamma_t of the normal one: a sliding "
+            f"dashpot eta_s = {eta_s:g} N s/m needs eta_n > 0 in the LAMMPS export"
+        )
+    return dict(
+        eta_n=eta_n,
+        x_gamma_t=eta_s / eta_n if eta_n > 0 else 0.0,
+        gamma_roll=eta_b / r_eff**2,
+        gamma_twist=eta_t,
+    )
 
 
 def wall_coefficients(crystal: GranularCrystal) -> list[tuple[int, GranularCoefficients]]:
@@ -194,6 +241,7 @@ def wall_coefficients(crystal: GranularCrystal) -> list[tuple[int, GranularCoeff
     for c in range(len(wc)):
         t = int(types[wc.bead[c]])
         r = float(wc.r_i[c])
+        eta = (float(getattr(wc, name)[c]) for name in ("eta_n", "eta_s", "eta_b", "eta_t"))
         coef = GranularCoefficients(
             t,
             t,
@@ -203,6 +251,7 @@ def wall_coefficients(crystal: GranularCrystal) -> list[tuple[int, GranularCoeff
             k_t=float(wc.k_s[c]),
             k_roll=float(wc.g_b[c]) / r**2,
             k_twist=float(wc.g_t[c]),
+            **_damping(*eta, r),
         )
         if out.setdefault((int(wc.wall[c]), t), coef) != coef:
             raise GranphonError(  # pragma: no cover - one law per wall, one radius per type
