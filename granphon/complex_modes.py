@@ -37,9 +37,10 @@ from .dynamics import _as_direction, as_kpoints
 from .errors import GranphonError
 
 if TYPE_CHECKING:
+    from .bands import BandStructure
     from .crystal import GranularCrystal
 
-__all__ = ["ComplexModes", "complex_modes", "ROOT_TOLERANCE"]
+__all__ = ["ComplexModes", "complex_modes", "band_complex_omega", "ROOT_TOLERANCE"]
 
 #: Roots with ``|Re omega|`` (and growth ``Im omega > 0``) below this fraction of the
 #: frequency scale ``sqrt(max diag D)`` are round-off: set to zero (a double root at
@@ -156,6 +157,20 @@ def complex_modes(
         labels=labels.reshape(shp + (nb,)),
         overdamped=overdamped.reshape(shp + (nb,)),
     )
+
+
+def band_complex_omega(crystal: GranularCrystal, bs: BandStructure) -> np.ndarray:
+    """Complex frequencies (rad/s) of the damped crystal along a lossless band structure
+    ``bs`` of its springs, in ``bs``'s (connected) band order, shape (n_k, 6n).
+
+    The roots at each k, sorted by real part, are matched by rank to the lossless bands
+    sorted by frequency: right wherever the damping does not reorder the branches (its
+    frequency shifts stay below the band spacings), as for the quality factors of
+    lightly damped crystals.
+    """
+    omega = complex_modes(crystal, bs.kpts).omega
+    rank = np.argsort(np.argsort(bs.omega, axis=1, kind="stable"), axis=1)
+    return np.take_along_axis(omega, rank, axis=1)
 
 
 def companion(D: np.ndarray, C: np.ndarray, scale: float) -> np.ndarray:

@@ -20,13 +20,61 @@ mass-scaled form (:meth:`granphon.dynamics.DynamicalMatrix.damping_matrix`,
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .contact_list import Contacts
-from .contacts import contact_blocks
+from .contacts import ContactLaw, LinearContact, contact_blocks
+from .errors import GranphonError
 from .walls import WallContacts
 
-__all__ = ["damping_blocks", "wall_damping_blocks"]
+__all__ = ["WithDashpots", "damping_blocks", "wall_damping_blocks"]
+
+
+@dataclass(frozen=True)
+class WithDashpots(ContactLaw):
+    """Any contact law's springs with constant dashpots in parallel, e.g.
+    ``WithDashpots(HertzMindlin(...), eta_n=0.05, eta_s=0.05)`` (the springs of ``law``,
+    on bead pairs and walls; its own dashpots replaced).
+
+    Parameters
+    ----------
+    law : ContactLaw
+        The law of the springs.
+    eta_n, eta_s : float
+        Normal and sliding dashpots, N s/m (``>= 0``).
+    eta_b, eta_t : float
+        Rolling and twisting dashpots, N m s/rad (``>= 0``).
+    """
+
+    law: ContactLaw
+    eta_n: float = 0.0
+    eta_s: float = 0.0
+    eta_b: float = 0.0
+    eta_t: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.law, ContactLaw):
+            raise GranphonError(
+                f"law must be a granphon contact law, got {type(self.law).__name__}"
+            )
+        # the dashpots are validated as LinearContact's own
+        LinearContact(1.0, 0.0, 0.0, 0.0, self.eta_n, self.eta_s, self.eta_b, self.eta_t)
+
+    def stiffness(self, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.ndarray, ...]:
+        return self.law.stiffness(r_i, r_j)
+
+    def wall_stiffness(self, r_i: ArrayLike) -> tuple[np.ndarray, ...]:
+        return self.law.wall_stiffness(r_i)
+
+    def dashpots(
+        self, r_i: ArrayLike, r_j: ArrayLike, m_i: ArrayLike, m_j: ArrayLike
+    ) -> tuple[np.ndarray, ...]:
+        """The constant dashpots (N s/m, N m s/rad), of the arguments' broadcast shape."""
+        shape = np.broadcast(*(np.asarray(v) for v in (r_i, r_j, m_i, m_j))).shape
+        return tuple(np.full(shape, v) for v in (self.eta_n, self.eta_s, self.eta_b, self.eta_t))
 
 
 def damping_blocks(

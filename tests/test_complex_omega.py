@@ -146,3 +146,41 @@ def test_complex_omega_bad_input(fcc_crystal):
         fcc_crystal.complex_omega([1.0, 2.0])
     with pytest.raises(gp.GranphonError, match="direction"):
         fcc_crystal.complex_omega(np.zeros(3), direction=(0, 0, 0))
+
+
+def test_stiffness_proportional_damping_has_exact_roots(fcc_rolling):
+    """Dashpots proportional to the springs (eta = tau k for every spring) give C(k) =
+    tau D(k): every lossless mode omega_0 becomes the oscillator
+    omega = sqrt(omega_0^2 - g^2) - i g with g = tau omega_0^2 / 2, at every k; the
+    fastest modes overdamp (omega_0 > 2 / tau) with the slow root -i (g - sqrt(g^2 -
+    omega_0^2)).  An exact closed form for the whole band structure."""
+    law = fcc_rolling.contact
+    w_max = fcc_rolling.omega(np.zeros(3)).max()
+    tau = 2.2 / w_max  # the top of the spectrum overdamps, the rest does not
+    damped = gp.GranularCrystal(
+        fcc_rolling.atoms,
+        gp.LinearContact(
+            law.k_n,
+            law.k_s,
+            law.g_b,
+            law.g_t,
+            tau * law.k_n,
+            tau * law.k_s,
+            tau * law.g_b,
+            tau * law.g_t,
+        ),
+    )
+    k = np.concatenate([_kpoints(damped, 30, seed=4), np.zeros((1, 3))])
+    w0 = fcc_rolling.omega(k)
+    g = tau * w0**2 / 2
+    expected = np.where(
+        w0 > 2 / tau,
+        -1j * (g - np.sqrt(np.abs(g**2 - w0**2))),
+        np.sqrt(np.abs(w0**2 - g**2)) - 1j * g,
+    )
+    got = damped.complex_omega(k).omega
+    key = lambda w: np.lexsort((w.imag, w.real), axis=-1)  # noqa: E731
+    expected = np.take_along_axis(expected, key(expected), -1)
+    got = np.take_along_axis(got, key(got), -1)
+    np.testing.assert_allclose(got, expected, rtol=1e-8, atol=1e-8 * w_max)
+    assert damped.complex_omega(np.zeros(3)).overdamped.any()

@@ -15,7 +15,8 @@ from .common import (
     crystal_from_args,
     model_names,
 )
-from .crystal import add_boundary_arguments
+from .crystal import add_boundary_arguments, format_range
+from .damping import DASHPOT_OPTIONS, add_damping_arguments
 
 if TYPE_CHECKING:
     from ..bands import BandStructure
@@ -37,6 +38,7 @@ class Command:
     def add_arguments(parser: argparse.ArgumentParser) -> None:
         add_crystal_arguments(parser)
         add_boundary_arguments(parser)
+        add_damping_arguments(parser)
         p = parser.add_argument_group("path and output")
         p.add_argument(
             "--path",
@@ -65,7 +67,8 @@ class Command:
             default="character",
             choices=["character", "label", "none"],
             help="colour the bands by rotational fraction, by the paper's labels "
-            "(L, TR, RT, R), or not at all",
+            "(L, TR, RT, R), or not at all (with dashpots the bands are coloured by their "
+            "quality factor Q)",
         )
         add_output_arguments(
             p,
@@ -104,20 +107,39 @@ class Command:
             )
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         color_by = None if args.color_by == "none" else args.color_by
-        plot_bands(bs, ax, unit=args.unit, color_by=color_by)
+        if crystal.damped:  # dashpots: the damped bands coloured by quality factor
+            from granphon.plotting.losses import plot_damped_bands
+
+            plot_damped_bands(crystal, bs, ax, unit=args.unit)
+        else:
+            plot_bands(bs, ax, unit=args.unit, color_by=color_by)
         if names:
             from granphon.continuum import model
             from granphon.plotting.continuum import overlay_models
 
             models = [model(n, crystal) for n in names]
             overlay_models(ax, bs, models, unit=args.unit, omega_ref=bs.omega_ref)
-        ax.set_title(f"{args.lattice}: {contact_summary(crystal)}", fontsize="small")
+        title = f"{args.lattice}: {contact_summary(crystal)}"
+        if crystal.damped:
+            title += "\n" + dashpot_summary(crystal.contacts)
+        ax.set_title(title, fontsize="small")
         save_figure(fig, args.out)
         print(f"wrote {args.out}")
         if args.data:
             write_data(bs, args.data)
             print(f"wrote {args.data}")
         return 0
+
+
+def dashpot_summary(contacts: object) -> str:
+    """``"eta_n = ..., eta_s = ..."``: the non-zero dashpots of a contact list (ranges
+    where they differ; mathtext), for the figure title."""
+    parts = [
+        f"$\\eta_{name[-1]}$ = {format_range(getattr(contacts, name), unit)}"
+        for name, unit, _ in DASHPOT_OPTIONS
+        if getattr(contacts, name).any()
+    ]
+    return "dashpots " + ", ".join(parts) + " (colour: quality factor)"
 
 
 def explicit_points(text: str) -> list:

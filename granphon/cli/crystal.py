@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 
 from ..contacts import ContactLaw, HertzMindlin, LinearContact
 from ..errors import GranphonError
+from .damping import damped_law
 
 if TYPE_CHECKING:
     from ase import Atoms
@@ -57,6 +58,14 @@ class RelativeResistance(ContactLaw):
         if self.g_t_rel is not None:
             g_t = self.g_t_rel * k_s * a2
         return k_n, k_s, g_b, g_t
+
+    def dashpots(self, r_i, r_j, m_i, m_j):
+        """The law's own dashpots (N s/m, N m s/rad)."""
+        return self.law.dashpots(r_i, r_j, m_i, m_j)
+
+    def wall_dashpots(self, r_i, m_i):
+        """The law's own dashpots on a flat."""
+        return self.law.wall_dashpots(r_i, m_i)
 
     def wall_stiffness(self, r_i: ArrayLike) -> tuple[np.ndarray, ...]:
         """On a flat: the law's own wall stiffness, rolling/twisting relative to it with
@@ -222,6 +231,7 @@ def contact_law_from_args(args: argparse.Namespace) -> ContactLaw:
         hertz = HertzMindlin(args.young, args.poisson, args.static_force)
         k_s = hertz.shear_ratio * args.k_n if args.k_s is None else args.k_s
         law = LinearContact(args.k_n, k_s, g_b, g_t)
+    law = damped_law(law, args)  # --eta-n ... / --restitution (granphon bands)
     if args.g_b_rel is None and args.g_t_rel is None:
         return law
     return RelativeResistance(law, args.g_b_rel, args.g_t_rel)

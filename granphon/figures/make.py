@@ -7,6 +7,7 @@ import os
 from ..io.output import check_output_paths
 from .boundaries import BOUNDARY_FIGURES, boundary_figures
 from .continuum import CONTINUUM_FIGURES, make_figures
+from .losses import LOSS_FIGURES, loss_figures
 from .paper import (
     DISCRETE_FIGURES,
     HERTZ_FIGURE,
@@ -47,12 +48,13 @@ def make_all(
     from tqdm.auto import tqdm
 
     sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
-    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + sims
+    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + LOSS_FIGURES + sims
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
         lambda: make_figures(outdir, force=force, progress=False),
         lambda: boundary_figures(outdir, force=force),
+        lambda: loss_figures(outdir, force=force),
     ]
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))

@@ -130,7 +130,7 @@ def _merged_ticks(ticks, labels):
     return pos, [tick_text(t) for t in text]
 
 
-def _weights(color_by, color_label, shape) -> np.ndarray | None:
+def _weights(color_by, color_label, shape, norm=None) -> np.ndarray | None:
     """``color_by`` as an array of weights (n_k, n_bands) in [0, 1], or None for a name."""
     if color_by is None or isinstance(color_by, str):
         if color_by not in ("character", "label", None):
@@ -150,14 +150,17 @@ def _weights(color_by, color_label, shape) -> np.ndarray | None:
             "surface_weight(crystal, bs)"
         )
     tol = 1e-9
-    if not np.all(np.isfinite(w)) or w.min() < -tol or w.max() > 1 + tol:
+    if norm is not None:  # values on the norm's own scale (e.g. quality factors, log)
+        if not np.all(np.isfinite(w)):
+            raise GranphonError("color_by values must be finite (clip them to the colour scale)")
+    elif not np.all(np.isfinite(w)) or w.min() < -tol or w.max() > 1 + tol:
         raise GranphonError("color_by weights must be finite and in [0, 1]")
     if not color_label:
         raise GranphonError(
             "color_label is required with an array color_by: name the weight for the "
             "colour bar, e.g. color_label='surface weight (2 outer planes)'"
         )
-    return np.clip(w, 0.0, 1.0)
+    return w if norm is not None else np.clip(w, 0.0, 1.0)
 
 
 def plot_bands(
@@ -172,6 +175,7 @@ def plot_bands(
     color: str = "k",
     color_label: str | None = None,
     cmap: str = "viridis",
+    norm: object | None = None,
 ):
     """Draw a :class:`~granphon.bands.BandStructure`.
 
@@ -194,6 +198,9 @@ def plot_bands(
         ``"surface weight (2 outer planes)"``.
     cmap : str
         Matplotlib colour map of an array ``color_by`` (default ``viridis``).
+    norm : matplotlib.colors.Normalize, optional
+        Colour scale of an array ``color_by`` whose values are not weights in [0, 1],
+        e.g. ``LogNorm(1, 1e3)`` for quality factors (default: linear on [0, 1]).
     legend : bool
         Draw the legend below the axes (:func:`place_legend`): the discrete bands'
         entry (one per label with ``color_by="label"``) and every labelled artist
@@ -213,7 +220,8 @@ def plot_bands(
     x = bs.distance
     # segment i joins point i and i+1, unless there is a jump (equal distance)
     joined = np.diff(x) > 0
-    weights = _weights(color_by, color_label, y.shape)
+    weights = _weights(color_by, color_label, y.shape, norm)
+    scale = plt.Normalize(0, 1) if norm is None else norm
     if weights is not None:
         color_by = "weights"
     cmap = plt.get_cmap(cmap if weights is not None else "coolwarm")
@@ -223,7 +231,7 @@ def plot_bands(
         if color_by in ("character", "weights"):
             rot = weights[:, b] if weights is not None else 1.0 - bs.translational[:, b]
             c = 0.5 * (rot[:-1] + rot[1:])[joined]
-            lc = LineCollection(seg, cmap=cmap, norm=plt.Normalize(0, 1), linewidth=linewidth)
+            lc = LineCollection(seg, cmap=cmap, norm=scale, linewidth=linewidth)
             lc.set_array(c)
         elif color_by == "label":
             lab = bs.labels[:-1, b][joined]
@@ -243,7 +251,7 @@ def plot_bands(
     ax.set_xlabel(r"wave vector $\mathbf{k}$ along the path")
     ax.set_ylabel(ylabel)
     if color_by in ("character", "weights") and colorbar:
-        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, 1))
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=scale)
         cb = ax.figure.colorbar(sm, ax=ax, pad=0.02)
         cb.set_label(
             color_label if weights is not None else "rotational fraction of kinetic energy"
