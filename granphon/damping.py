@@ -86,9 +86,9 @@ def damping_blocks(
     ----------
     n_beads : int
         Number of beads in the cell.
-    contacts : Contacts
+    contacts : granphon.contact_list.Contacts
         Directed contact list with its dashpots ``eta_n, eta_s, eta_b, eta_t``.
-    wall_contacts : WallContacts
+    wall_contacts : granphon.walls.WallContacts
         Bead-wall contacts with their dashpots.
 
     Returns

@@ -243,3 +243,15 @@ def test_lammps_export_refuses_sliding_damping_without_normal_damping():
     crystal = gp.GranularCrystal(_fcc(), gp.LinearContact(KN, KS, eta_s=0.1))
     with pytest.raises(gp.GranphonError, match="x_gamma_t"):
         lammps.granular_coefficients(crystal)
+
+
+def test_losses_page_code_runs():
+    """docs/losses.md: its python blocks run (their asserts are the checks)."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "losses.md").read_text()
+    code = re.findall(r"^```python\n(.*?)^```", text, re.S | re.M)
+    assert code, "docs/losses.md lost its example"
+    for body in code:
+        exec(compile(body, "docs/losses.md", "exec"), {"print": lambda *a: None})
