@@ -255,3 +255,42 @@ def test_losses_page_code_runs():
     assert code, "docs/losses.md lost its example"
     for body in code:
         exec(compile(body, "docs/losses.md", "exec"), {"print": lambda *a: None})
+
+
+def _prony_roots(y: np.ndarray, sample_dt: float) -> np.ndarray:
+    """``-i omega`` (1/s) of a signal that is a sum of two complex exponentials, by
+    least-squares linear prediction of order 2 (Prony)."""
+    rows = np.stack([y[:-2], y[1:-1]], 1)
+    coef = np.linalg.lstsq(rows, y[2:], rcond=None)[0]
+    return np.log(np.roots([1.0, -coef[1], -coef[0]]).astype(complex)) / sample_dt
+
+
+def test_lammps_run_decays_at_minus_im_omega(tmp_path):
+    """A damped LAMMPS run (the L kick of one layer, frictional FCC along x with eta_n =
+    eta_s = 0.02 N s/m): at each layer wave number the L standing wave of v_x decays at
+    -Im omega of complex_omega (2 % asked; LAMMPS's half-step velocities give ~0.3 %)."""
+    from granphon import lammps
+
+    if not lammps.lammps_available():
+        pytest.skip('LAMMPS extra not installed (pip install "granphon[lammps]")')
+    base = gp.paper.paper_contact()
+    law = gp.LinearContact(base.k_n, base.k_s, eta_n=0.02, eta_s=0.02)
+    crystal = gp.GranularCrystal(gp.paper_crystal().atoms, law)
+    job = lammps.write_lammps(
+        crystal,
+        tmp_path,
+        n_layers=32,
+        cross_section=(1, 1),
+        n_samples=128,
+        sample_every=10,
+        excitation="vx",
+        direction="x",
+    )
+    samples = lammps.run_lammps(job)
+    X = np.fft.fft(samples.component("vx"), axis=1)
+    q = np.arange(1, 16)
+    k = 2 * np.pi * q / (32 * samples.layer_spacing) * (1 - job.precompression)
+    modes = crystal.complex_omega(np.stack([k, 0 * k, 0 * k], 1), direction=(1, 0, 0))
+    expected = modes.decay_rate[modes.labels == "L"]
+    got = np.array([-_prony_roots(X[:, i], samples.sample_dt).real.mean() for i in q])
+    np.testing.assert_allclose(got, expected, rtol=0.02)
