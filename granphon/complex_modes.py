@@ -206,8 +206,7 @@ def _roots(dyn, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     nb = dyn.size
     real = dyn.real_form
     scale = np.sqrt(dyn.scale)
-    D = dyn._build(k, real=real)
-    C = dyn._build(k, real=real, damping=True) if dyn._damping is not None else np.zeros_like(D)
+    D, C = dyn.matrix(k, form="solver"), dyn.damping_matrix(k, form="solver")
     lam, Z = np.linalg.eig(companion(D, C, scale))
     omega = 1j * lam * scale
     tol = ROOT_TOLERANCE * scale
@@ -220,7 +219,7 @@ def _roots(dyn, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             f"unstable packing: a root omega = {omega[n, b]:.4g} rad/s grows at k = {k[n]} "
             "rad/m; check that the stiffnesses and dashpots are not negative"
         )
-    im = np.minimum(im, 0.0) if dyn._damping is not None else np.zeros_like(im)
+    im = np.minimum(im, 0.0) if np.any(C) else np.zeros_like(im)
     first = np.argsort(_selection_key(D, re, im, tol), axis=-1, kind="stable")[:, :nb]
     re, im = (np.take_along_axis(v, first, -1) for v in (re, im))
     order = np.lexsort((-im, re), axis=-1)

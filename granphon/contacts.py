@@ -307,7 +307,7 @@ class HertzMindlin(ContactLaw):
         return eta_n.copy(), self.tangential_damping * eta_n, zero, zero
 
     def linearize(self, diameter: float) -> LinearContact:
-        """The :class:`LinearContact` of two equal beads of ``diameter`` (m)."""
+        """The (lossless) :class:`LinearContact` of two equal beads of ``diameter`` (m)."""
         r = check_positive("diameter", diameter) / 2
         k_n, k_s, g_b, g_t = (float(v) for v in self.stiffness(r, r))
         return LinearContact(k_n, k_s, g_b, g_t)

@@ -294,3 +294,31 @@ def test_lammps_run_decays_at_minus_im_omega(tmp_path):
     expected = modes.decay_rate[modes.labels == "L"]
     got = np.array([-_prony_roots(X[:, i], samples.sample_dt).real.mean() for i in q])
     np.testing.assert_allclose(got, expected, rtol=0.02)
+
+
+def test_with_dashpots_and_custom_laws_are_checked():
+    from granphon.damping import WithDashpots
+
+    with pytest.raises(gp.GranphonError, match="eta_s"):
+        WithDashpots(gp.paper_glass(), eta_s=-1.0)
+    with pytest.raises(gp.GranphonError, match="contact law"):
+        WithDashpots("glass", eta_n=1.0)
+    law = WithDashpots(gp.paper_glass(), eta_n=0.01)
+    crystal = gp.GranularCrystal(_fcc(), law)
+    np.testing.assert_array_equal(crystal.onsite, gp.paper_crystal().onsite)
+    np.testing.assert_array_equal(crystal.contacts.eta_n, 0.01)
+
+    class Leaky(gp.LinearContact):
+        def dashpots(self, r_i, r_j, m_i, m_j):
+            return (np.full(np.shape(r_i), -1.0), 0.0, 0.0, 0.0)
+
+    with pytest.raises(gp.GranphonError, match="eta_n = -1.0"):
+        gp.GranularCrystal(_fcc(), Leaky(KN, KS))
+
+
+def test_damped_bands_need_a_damped_crystal(fcc_crystal):
+    from granphon.plotting.losses import plot_damped_bands
+
+    bs = fcc_crystal.band_structure("GX", 10)
+    with pytest.raises(gp.GranphonError, match="no dashpots"):
+        plot_damped_bands(fcc_crystal, bs)
