@@ -184,3 +184,27 @@ def test_stiffness_proportional_damping_has_exact_roots(fcc_rolling):
     got = np.take_along_axis(got, key(got), -1)
     np.testing.assert_allclose(got, expected, rtol=1e-8, atol=1e-8 * w_max)
     assert damped.complex_omega(np.zeros(3)).overdamped.any()
+
+
+def test_complex_solver_path_equals_the_real_form(fcc_rolling):
+    """Crystals without inversion symmetry (a bead on a wall: the tests above) solve the
+    complex companion matrices: forcing that path on a crystal with a real form gives
+    the same roots and flags (the real-form roots are exactly real or conjugate pairs,
+    the complex ones only to round-off, which ROOT_TOLERANCE absorbs), overdamped roots
+    included."""
+    law = fcc_rolling.contact
+    tau = 2.2 / fcc_rolling.omega(np.zeros(3)).max()
+    springs = (law.k_n, law.k_s, law.g_b, law.g_t)
+    dashpots = tuple(tau * s for s in springs)
+    real, cplx = (
+        gp.GranularCrystal(fcc_rolling.atoms, gp.LinearContact(*springs, *dashpots))
+        for _ in range(2)
+    )
+    assert real.dynamics.real_form
+    cplx.dynamics.real_form = False  # the path of a crystal without inversion symmetry
+    k = np.concatenate([_kpoints(fcc_rolling, 10, seed=5), np.zeros((1, 3))])
+    a, b = real.complex_omega(k, direction=(1, 0, 0)), cplx.complex_omega(k, direction=(1, 0, 0))
+    np.testing.assert_allclose(b.omega, a.omega, atol=1e-9 * np.abs(a.omega).max())
+    np.testing.assert_array_equal(b.overdamped, a.overdamped)
+    assert a.overdamped.any()
+    assert not _bead_on_wall(PAPER_LAW).dynamics.real_form
