@@ -41,7 +41,10 @@ def test_lossless_limit_is_omega(fcc_rolling):
     assert not np.any(modes.omega.imag) and not np.any(modes.overdamped)
     assert np.all(np.isinf(modes.quality_factor))
     # the eigenvectors are those of D(k) (non-degenerate generic k): same mode character
-    np.testing.assert_allclose(modes.translational, fcc_rolling.modes(k).translational, atol=1e-8)
+    lossless = fcc_rolling.modes(k)
+    np.testing.assert_allclose(modes.translational, lossless.translational, atol=1e-8)
+    overlap = np.abs(np.einsum("nam,nam->nm", lossless.eigenvectors.conj(), modes.eigenvectors))
+    np.testing.assert_allclose(overlap, 1, atol=1e-8)  # same gauge as crystal.modes
 
 
 def test_lossless_limit_at_gamma_keeps_three_zeros(fcc_crystal):
