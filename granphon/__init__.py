@@ -17,6 +17,7 @@ from .errors import GranphonError, GranphonWarning, MechanismWarning
 from .packing import make_packing
 from .paper import paper_crystal, paper_glass
 from .spacegroup import symmetry
+from .substrate import ElasticHalfSpace
 from .walls import Wall
 
 __version__ = "0.1.0"
@@ -29,6 +30,7 @@ __all__ = [
     "HertzMindlin",
     "LinearContact",
     "Wall",
+    "ElasticHalfSpace",
     "bcc",
     "fcc",
     "hcp",

@@ -39,6 +39,7 @@ if TYPE_CHECKING:
     from .dos import DensityOfStates
     from .dynamics import DynamicalMatrix, Modes
     from .mechanisms import ZeroModeReport
+    from .surface_waves import SurfaceResponse, SurfaceWaves
 
 __all__ = ["Contacts", "GranularCrystal", "cross_matrix", "contact_blocks", "find_contacts"]
 
@@ -299,3 +300,19 @@ class GranularCrystal:
         from .velocity import phase_velocity
 
         return phase_velocity(self, direction, wavenumber)
+
+    def surface_waves(self, k: ArrayLike, progress: bool = False) -> SurfaceWaves:
+        """Bound surface waves (rad/s) at in-plane ``k`` (..., 3) rad/m of a monolayer on an
+        elastic substrate; see :func:`granphon.surface_waves.surface_waves`."""
+        from .surface_waves import surface_waves
+
+        return surface_waves(self, k, progress)
+
+    def surface_response(
+        self, k: ArrayLike, omega: ArrayLike, loss: float = 1e-3
+    ) -> SurfaceResponse:
+        """Response of the loaded substrate surface at ``k`` (..., 3) rad/m and ``omega``
+        (M,) rad/s; see :func:`granphon.surface_waves.surface_response`."""
+        from .surface_waves import surface_response
+
+        return surface_response(self, k, omega, loss)

@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike
 
 from .contacts import ContactLaw, contact_blocks
 from .errors import GranphonError
+from .substrate import ElasticHalfSpace, check_substrate_wall, substrate_partner
 
 __all__ = ["Wall", "WallContacts", "find_wall_contacts", "wall_blocks"]
 
@@ -60,14 +61,19 @@ class Wall:
     contact : ContactLaw, optional
         The law of the bead-wall contacts; default: the crystal's law with a flat
         partner of the same material.
-    substrate : optional
-        Reserved for an elastic substrate behind the wall (issue 14); ``None`` is rigid.
+    substrate : ElasticHalfSpace, optional
+        An elastic half-space behind the wall (:mod:`granphon.substrate`); ``None`` is
+        the rigid wall.  Its motion enters :meth:`GranularCrystal.surface_waves` and
+        :meth:`GranularCrystal.surface_response` (:mod:`granphon.surface_waves`); ``omega``,
+        ``modes`` and the bands treat the wall as rigid.  With the crystal's
+        :class:`~granphon.HertzMindlin` law (no ``contact`` given, no partner set) the
+        bead-wall contacts take the substrate's material as partner.
     """
 
     point: np.ndarray
     normal: np.ndarray
     contact: ContactLaw | None = None
-    substrate: object | None = field(default=None)
+    substrate: ElasticHalfSpace | None = field(default=None)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "point", _vector("point (m)", self.point))
@@ -81,10 +87,10 @@ class Wall:
                 f"wall contact must be a granphon contact law (LinearContact or HertzMindlin), "
                 f"got {type(self.contact).__name__}"
             )
-        if self.substrate is not None:
+        if self.substrate is not None and not isinstance(self.substrate, ElasticHalfSpace):
             raise GranphonError(
-                "elastic substrates behind a wall are not supported yet: use substrate=None "
-                "(a rigid wall)"
+                f"wall substrate must be a granphon.ElasticHalfSpace(young, poisson, density) "
+                f"or None (rigid), got {type(self.substrate).__name__}"
             )
         for a in ("point", "normal"):
             getattr(self, a).flags.writeable = False
@@ -171,9 +177,11 @@ def find_wall_contacts(
                 " m away): put its point at one bead radius from the bead centres of the "
                 "layer it supports"
             )
+        if wall.substrate is not None:
+            check_substrate_wall(wall, atoms.pbc, atoms.cell, w)
         beads.append(touching)
         owners.append(np.full(len(touching), w))
-        laws.append(wall.contact or contact)
+        laws.append(wall.contact or substrate_partner(contact, wall.substrate))
     if not walls:
         empty = np.zeros(0)
         return WallContacts(np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3)), *(5 * [empty]))
