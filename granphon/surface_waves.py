@@ -146,8 +146,10 @@ class SurfaceWaves:
 
 
 class _Problem:
-    """``F(omega)`` of the module docstring, congruence-scaled: beads by ``M^-1/2``, the
-    surface by ``sqrt(|k| / (rho A))``, so every block is in (rad/s)^2."""
+    """``F(omega)`` of the module docstring, congruence-scaled (which keeps its inertia
+    and its monotony): beads by ``M^-1/2``, the surface by ``sigma`` with
+    ``sigma^2 |K + A Z(k, 0)| = max |D_ii(k)|``, so both blocks are of one size, in
+    (rad/s)^2."""
 
     def __init__(self, crystal: GranularCrystal, k: np.ndarray) -> None:
         c = substrate_coupling(crystal)
@@ -155,8 +157,12 @@ class _Problem:
         self.n = crystal.n_branches
         self.kmag = np.linalg.norm(k, axis=-1)
         self.frame = surface_frame(k, c.normal)
-        self.sigma = np.sqrt(self.kmag / (c.substrate.density * c.area))
         self.D = crystal.dynamics.matrix(k)
+        live = self.kmag > 0
+        static = c.substrate.surface_stiffness_local(np.where(live, self.kmag, 1.0), 0.0)
+        surface = np.abs(c.stiffness).max() + c.area * np.abs(static).max(axis=(-1, -2))
+        beads = np.abs(np.diagonal(self.D, axis1=-2, axis2=-1)).max(axis=-1)
+        self.sigma = np.sqrt(np.where(live, beads, 1.0) / surface)
 
     def matrix(self, index: np.ndarray, omega: np.ndarray) -> np.ndarray:
         """``F`` at wave vectors ``index`` (P,) and frequencies ``omega`` (P,) rad/s."""
@@ -237,7 +243,7 @@ def surface_waves(crystal: GranularCrystal, k: ArrayLike, progress: bool = False
     top = c_t * problem.kmag * np.sqrt(1 - SOUND_LINE_MARGIN)
     live = np.flatnonzero(problem.kmag > 0)  # k = 0: nothing lies below c_t |k| = 0
     static = np.linalg.eigvalsh(problem.matrix(live, np.zeros(len(live))))
-    scale = np.max(np.abs(static), axis=1, keepdims=True)
+    scale = np.max(np.abs(static), axis=1, keepdims=True)  # both blocks of one size
     free = np.zeros(len(flat), int)
     free[live] = np.sum(static <= ZERO_TOLERANCE * scale, axis=1)
     count = np.zeros(len(flat), int)
@@ -252,7 +258,9 @@ def surface_waves(crystal: GranularCrystal, k: ArrayLike, progress: bool = False
     if len(index):
         omega = _bisect(problem, index, which, top[index], progress)
         slot = which - free[index]
-        for arr, values in zip(out, (omega, *_character(problem, index, which, omega)), strict=True):
+        for arr, values in zip(
+            out, (omega, *_character(problem, index, which, omega)), strict=True
+        ):
             arr[index, slot] = values
     lead = k.shape[:-1]
     return SurfaceWaves(

@@ -94,14 +94,18 @@ def test_radiating_branch_at_normal_incidence_and_above_the_sound_lines():
     w = 1e9
     G = SILICA.surface_green(np.zeros(3), w)  # k = 0: plane waves leave the surface
     rho = SILICA.density
-    np.testing.assert_allclose(np.diag(G), 1j / (rho * w * np.array([SILICA.c_t] * 2 + [SILICA.c_l])))
+    np.testing.assert_allclose(
+        np.diag(G), 1j / (rho * w * np.array([SILICA.c_t] * 2 + [SILICA.c_l]))
+    )
     k = 1e5
     w = 2 * SILICA.c_l * k
     G = SILICA.surface_green(np.array([k, 0, 0]), w)
     # omega + i0: the power a normal force puts in is positive (Im G_zz > 0), and the
     # limit of a small loss from above
     assert G[2, 2].imag > 0 and G[1, 1].imag > 0
-    np.testing.assert_allclose(G, SILICA.surface_green(np.array([k, 0, 0]), w, loss=1e-9), rtol=1e-6)
+    np.testing.assert_allclose(
+        G, SILICA.surface_green(np.array([k, 0, 0]), w, loss=1e-9), rtol=1e-6
+    )
 
 
 def test_depth_norm_is_foster_derivative_of_the_stiffness():
