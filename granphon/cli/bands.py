@@ -102,6 +102,14 @@ class Command:
                 f"--path {path!r} with --points {args.points} spans no distance in k: give at "
                 "least two special points (e.g. --path GX) and --points 10 or more"
             )
+        if any(w.substrate is not None for w in crystal.walls):  # --substrate elastic
+            from granphon.figures.substrates import surface_wave_bands
+
+            if args.data:
+                raise GranphonError("--data is not written for --substrate elastic: drop it")
+            save_figure(surface_wave_bands(crystal, bs, args.lattice), args.out)
+            print(f"wrote {args.out}: bound surface waves over the loaded-surface response")
+            return 0
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         color_by = None if args.color_by == "none" else args.color_by
         plot_bands(bs, ax, unit=args.unit, color_by=color_by)

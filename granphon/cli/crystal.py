@@ -109,9 +109,18 @@ def add_boundary_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--substrate",
         default="none",
-        choices=["none", "rigid"],
-        help="a rigid wall touching the bottom layer of a monolayer or slab",
+        choices=["none", "rigid", "elastic"],
+        help="a wall touching the bottom layer of a monolayer or slab: rigid, or an elastic "
+        "half-space (--substrate-young/-poisson/-density; 'bands' then plots the bound "
+        "surface waves over the surface response, other commands use the rigid limit)",
     )
+    for name, unit in (("young", "Pa"), ("poisson", "dimensionless"), ("density", "kg/m^3")):
+        g.add_argument(
+            f"--substrate-{name}",
+            type=float,
+            default=None,
+            help=f"--substrate elastic: the half-space's {name} ({unit})",
+        )
     g.add_argument(
         "--substrate-k-n",
         type=float,
@@ -171,14 +180,18 @@ def _low_dimensional(name: str, args: argparse.Namespace) -> Atoms:
 
 
 def substrate_walls(atoms: Atoms, args: argparse.Namespace, law: ContactLaw) -> list:
-    """The walls of ``--substrate``: none, or a rigid wall touching the bottom layer of a
-    2D-periodic packing (its plane one radius below the lowest bead centres)."""
+    """The walls of ``--substrate``: none, or a rigid wall (or one on an elastic half-space,
+    ``--substrate elastic``) touching the bottom layer of a 2D-periodic packing (its
+    plane one radius below the lowest bead centres)."""
     from ..walls import Wall
 
-    if getattr(args, "substrate", "none") == "none":
+    kind = getattr(args, "substrate", "none")
+    if kind == "none":
         for opt in ("substrate_k_n", "substrate_rel"):
             if getattr(args, opt, None) is not None:
                 raise GranphonError(f"--{opt.replace('_', '-')} needs --substrate rigid")
+    half_space = _half_space(args, kind)
+    if kind == "none":
         return []
     if sum(atoms.pbc) != 2:
         raise GranphonError(
@@ -202,7 +215,31 @@ def substrate_walls(atoms: Atoms, args: argparse.Namespace, law: ContactLaw) -> 
         if not args.substrate_rel > 0:
             raise GranphonError(f"--substrate-rel must be positive, got {args.substrate_rel!r}")
         wall_law = _ScaledWall(law, float(args.substrate_rel))
-    return [Wall(point, normal, contact=wall_law)]
+    elif half_space is not None and isinstance(law, RelativeResistance):
+        from ..substrate import substrate_partner
+
+        wall_law = RelativeResistance(
+            substrate_partner(law.law, half_space), law.g_b_rel, law.g_t_rel
+        )
+    return [Wall(point, normal, contact=wall_law, substrate=half_space)]
+
+
+def _half_space(args: argparse.Namespace, kind: str):
+    """The :class:`~granphon.ElasticHalfSpace` of ``--substrate elastic`` (None else)."""
+    from ..substrate import ElasticHalfSpace
+
+    names = ("substrate_young", "substrate_poisson", "substrate_density")
+    given = [getattr(args, n, None) for n in names]
+    if kind != "elastic":
+        if any(v is not None for v in given):
+            raise GranphonError("--substrate-young/-poisson/-density need --substrate elastic")
+        return None
+    if any(v is None for v in given):
+        raise GranphonError(
+            "--substrate elastic needs --substrate-young (Pa), --substrate-poisson and "
+            "--substrate-density (kg/m^3), e.g. 73e9, 0.17, 2200 for silica"
+        )
+    return ElasticHalfSpace(*given)
 
 
 def contact_law_from_args(args: argparse.Namespace) -> ContactLaw:

@@ -15,6 +15,7 @@ from .paper import (
     hertz_figure,
     simulation_figures,
 )
+from .substrates import SUBSTRATE_FIGURES, substrate_figures
 from .summary import SUMMARY, summary_table
 
 __all__ = ["make_all"]
@@ -47,12 +48,13 @@ def make_all(
     from tqdm.auto import tqdm
 
     sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
-    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + sims
+    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + SUBSTRATE_FIGURES + sims
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
         lambda: make_figures(outdir, force=force, progress=False),
         lambda: boundary_figures(outdir, force=force),
+        lambda: substrate_figures(outdir, force=force),
     ]
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))
