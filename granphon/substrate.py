@@ -31,11 +31,16 @@ At ``omega -> 0`` this is the Boussinesq-Cerruti compliance in Fourier space,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import GranphonError, check_positive
+
+if TYPE_CHECKING:
+    from .contacts import ContactLaw
+    from .walls import Wall
 
 __all__ = [
     "ElasticHalfSpace",
@@ -210,7 +215,7 @@ def surface_frame(k: ArrayLike, normal: ArrayLike) -> np.ndarray:
     return np.stack([e1, e2, np.broadcast_to(n, e1.shape)], axis=-1)
 
 
-def check_substrate_wall(wall, pbc: ArrayLike, cell: ArrayLike, index: int) -> None:
+def check_substrate_wall(wall: Wall, pbc: ArrayLike, cell: ArrayLike, index: int) -> None:
     """A wall with an elastic substrate must be a plane of a monolayer or slab: the
     packing periodic in two directions, the wall normal to both (else
     :class:`GranphonError`)."""
@@ -232,7 +237,7 @@ def check_substrate_wall(wall, pbc: ArrayLike, cell: ArrayLike, index: int) -> N
         )
 
 
-def substrate_partner(law, substrate: ElasticHalfSpace | None):
+def substrate_partner(law: ContactLaw, substrate: ElasticHalfSpace | None) -> ContactLaw:
     """The bead-wall law when the wall gives none: ``law`` itself, or for a
     :class:`~granphon.HertzMindlin` without a partner material on an elastic
     ``substrate``, the same law with the substrate's ``young``, ``poisson`` as partner."""

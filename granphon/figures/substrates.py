@@ -36,6 +36,7 @@ from ..substrate import ElasticHalfSpace
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
+    from ..bands import BandStructure
     from ..crystal import GranularCrystal
 
 __all__ = [
@@ -206,7 +207,7 @@ def plot_surface_waves(
     return {"waves": waves, "unit": unit, "rigid": rigid}
 
 
-def surface_wave_bands(crystal: GranularCrystal, bs, name: str = "monolayer"):
+def surface_wave_bands(crystal: GranularCrystal, bs: BandStructure, name: str = "monolayer"):
     """A figure of the bound surface waves along the path of a
     :class:`~granphon.bands.BandStructure` ``bs`` of ``crystal`` (its rigid-substrate
     bands), over the response map up to 1.3 times their top (``granphon bands ...
