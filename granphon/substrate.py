@@ -7,13 +7,13 @@ solid fills the side of the plane opposite to the wall's ``normal`` (which point
 the packing, out of the solid); in the frame ``e1 = k / |k|``, ``e3 = normal``,
 ``e2 = e3 x e1`` the surface displacement ``U`` answers a surface traction ``T`` (force
 per area on the solid, Pa) by ``U = G(k, omega) T``.  Potentials
-``phi = A exp(alpha z)``, ``psi = B exp(beta z)`` (z < 0 in the solid) with
+``phi = A exp(alpha z)``, ``psi = B exp(beta z)`` (z < 0 in the solid) with::
 
     alpha = sqrt(k^2 - omega^2 / c_l^2),   beta = sqrt(k^2 - omega^2 / c_t^2),
 
 decaying (``Re >= 0``) and, above a sound line, outgoing (``omega -> omega + i0``:
 ``alpha = -i sqrt(omega^2/c_l^2 - k^2)``), give the surface stiffness ``Z = G^-1``
-(Pa/m) in that frame
+(Pa/m) in that frame::
 
     Z_11 = mu alpha r,   Z_33 = mu beta r,   Z_13 = -Z_31 = i mu k (2 - r),
     Z_22 = mu beta,      r = k_t^2 / (k^2 - alpha beta) = (k^2 + alpha beta) /

@@ -4,7 +4,7 @@ response of the loaded surface (docs/substrates.md).
 The beads' DOF ``q`` (6 per bead, phase ``exp(i k.(R + x_b))`` as in
 :mod:`granphon.dynamics`) and the surface displacement ``U exp(i k.x)`` of the
 substrate (:class:`~granphon.ElasticHalfSpace`) behind the wall.  The bead-substrate
-spring of bead ``b`` (contact point ``r_b n`` from the centre, ``n = -normal``) acts on
+spring of bead ``b`` (contact point ``r_b n`` from the centre, ``n = -normal``) acts on::
 
     delta_b = U - u_b + r_b n x w_b,        theta_b = -w_b,
 
@@ -14,7 +14,7 @@ smeared over the cell area ``A`` (the effective-medium coupling), load the surfa
 the monolayer's wave vector: ``A Z(k, omega) U = -sum_b K_b delta_b`` with ``Z = G^-1``
 the surface stiffness of :mod:`granphon.substrate`.  Bead and surface equations
 together are ``F(omega) (q, U) = 0`` with the Hermitian (below the transverse sound
-line ``omega < c_t |k|``)
+line ``omega < c_t |k|``)::
 
     F(omega) = [[H - omega^2 M,   W^T            ],
                 [W,               K + A Z(k, omega)]],   W = [K_b B_b],  K = sum_b K_b,
@@ -75,7 +75,8 @@ class SubstrateCoupling:
     area : float
         Cell area ``A`` (m^2).
     coupling : ndarray (3, 6n)
-        ``W M^-1/2`` (N/m kg^-1/2 and N kg^-1/2 m^-1... per DOF).
+        ``W M^-1/2``: the force stiffness times the contact kinematics, mass-scaled
+        (N/m per sqrt(kg) on translations, N per sqrt(kg m^2) on rotations).
     stiffness : ndarray (3, 3)
         ``K = sum_b K_b``, N/m.
     """

@@ -135,8 +135,9 @@ def plot_surface_waves(
     loss, n_omega : float, int
         Loss of :func:`~granphon.surface_waves.surface_response` and number of
         frequencies of the map.
-    ticks : (positions, labels), optional
-        Special points on ``distance`` (rad/m): the axis then shows them.
+    ticks : tuple, optional
+        Special points: their positions on ``distance`` (rad/m) and their labels; the
+        axis then shows them.
 
     Returns
     -------
