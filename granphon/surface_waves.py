@@ -180,16 +180,25 @@ class _Problem:
         return F
 
 
-def _bisect(problem: _Problem, index, which, hi, progress: bool) -> np.ndarray:
+def _chunks(count: int, size: int) -> list[slice]:
+    """Slices of ``count`` matrices of ``size`` x ``size`` in batches of about 64 MB."""
+    step = max(1, 2**22 // size**2)
+    return [slice(start, start + step) for start in range(0, count, step)]
+
+
+def _eigvalsh(problem: _Problem, index: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Sorted eigenvalues of ``F`` at the pairs ``(index, omega)``, in batches."""
+    out = np.empty((len(index), problem.n + 3))
+    for part in _chunks(len(index), problem.n + 3):
+        out[part] = np.linalg.eigvalsh(problem.matrix(index[part], omega[part]))
+    return out
+
+
+def _bisect(problem: _Problem, index, which, hi) -> np.ndarray:
     """Zero of the ``which``-th sorted eigenvalue of ``F`` in (0, hi) for each pair."""
     lo = np.zeros_like(hi)
-    steps = range(60)
-    if progress:
-        from tqdm.auto import tqdm
-
-        steps = tqdm(steps, desc="surface waves (bisection)", unit="step")
     rows = np.arange(len(index))
-    for _ in steps:
+    for _ in range(60):
         mid = 0.5 * (lo + hi)
         mu = np.linalg.eigvalsh(problem.matrix(index, mid))[rows, which]
         above = mu > 0
@@ -228,7 +237,7 @@ def surface_waves(crystal: GranularCrystal, k: ArrayLike, progress: bool = False
     k : array_like (..., 3)
         In-plane wave vectors, rad/m.
     progress : bool
-        Show the bisection's progress.
+        Show the progress over batches of roots (about 64 MB of matrices each).
 
     Returns
     -------
@@ -243,12 +252,12 @@ def surface_waves(crystal: GranularCrystal, k: ArrayLike, progress: bool = False
     c_t = problem.c.substrate.c_t
     top = c_t * problem.kmag * np.sqrt(1 - SOUND_LINE_MARGIN)
     live = np.flatnonzero(problem.kmag > 0)  # k = 0: nothing lies below c_t |k| = 0
-    static = np.linalg.eigvalsh(problem.matrix(live, np.zeros(len(live))))
+    static = _eigvalsh(problem, live, np.zeros(len(live)))
     scale = np.max(np.abs(static), axis=1, keepdims=True)  # both blocks of one size
     free = np.zeros(len(flat), int)
     free[live] = np.sum(static <= ZERO_TOLERANCE * scale, axis=1)
     count = np.zeros(len(flat), int)
-    below = np.sum(np.linalg.eigvalsh(problem.matrix(live, top[live])) < 0, axis=1)
+    below = np.sum(_eigvalsh(problem, live, top[live]) < 0, axis=1)
     count[live] = np.clip(below - free[live], 0, None)
     everything = np.arange(len(flat))
     R = int(count.max(initial=0))
@@ -256,13 +265,17 @@ def surface_waves(crystal: GranularCrystal, k: ArrayLike, progress: bool = False
     which = free[index] + (np.arange(len(index)) - np.repeat(np.cumsum(count) - count, count))
     shape = (len(flat), R)
     out = [np.full(shape, np.nan) for _ in range(5)]
-    if len(index):
-        omega = _bisect(problem, index, which, top[index], progress)
-        slot = which - free[index]
-        for arr, values in zip(
-            out, (omega, *_character(problem, index, which, omega)), strict=True
-        ):
-            arr[index, slot] = values
+    parts = _chunks(len(index), problem.n + 3)
+    if progress:
+        from tqdm.auto import tqdm
+
+        parts = tqdm(parts, desc="surface waves", unit="batch")
+    for part in parts:  # each batch: 60 bisection steps of batched eigensolves
+        i, j = index[part], which[part]
+        omega = _bisect(problem, i, j, top[i])
+        values = (omega, *_character(problem, i, j, omega))
+        for arr, v in zip(out, values, strict=True):
+            arr[i, j - free[i]] = v
     lead = k.shape[:-1]
     return SurfaceWaves(
         k=k,

@@ -49,9 +49,15 @@ def test_beads_of_vanishing_mass_leave_the_rayleigh_wave():
     np.testing.assert_allclose(total, 1, rtol=1e-12)
 
 
-def test_a_stiff_substrate_gives_the_rigid_wall():
+@pytest.mark.parametrize("kind", ["triangular", "honeycomb", "slab"])  # 1, 2, 6 beads per cell
+def test_a_stiff_substrate_gives_the_rigid_wall(kind):
     huge = gp.ElasticHalfSpace(1e16, 0.25, 1000.0)
-    elastic = crystal(huge, SHEAR, kind="triangular")
+    if kind == "slab":  # three FCC (001) planes, the bottom one on the substrate
+        atoms = gp.build.slab(gp.fcc(D, RHO), (0, 0, 1), 3)
+        wall = gp.Wall((0, 0, -D / 2), (0, 0, 1), contact=SHEAR, substrate=huge)
+        elastic = gp.GranularCrystal(atoms, LAYER, walls=[wall])
+    else:
+        elastic = crystal(huge, SHEAR, kind=kind)
     rigid = gp.GranularCrystal(
         elastic.atoms, LAYER, walls=[gp.Wall((0, 0, -D / 2), (0, 0, 1), contact=SHEAR)]
     )
