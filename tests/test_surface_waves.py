@@ -164,6 +164,25 @@ def test_touching_beads_shift_the_horizontal_rotational_resonances_not_the_verti
     assert rh > 2 * rh0 and hr > 1.2 * hr0  # both horizontal-rotational ones move
 
 
+@pytest.mark.parametrize("touching", [False, True])
+def test_resonances_hybridise_with_the_rayleigh_wave_at_the_crossing(touching):
+    """Where the bare Rayleigh line meets a sagittal resonance (both horizontal-rotational
+    ones and the vertical), the Rayleigh wave splits into two mixed waves, one below and
+    one above the resonance, that share the substrate's energy (two-level mixing: their
+    substrate shares sum to about one)."""
+    law = LAYER if touching else gp.LinearContact(300e-9, 240e-9)
+    c = crystal(SOFT, SHEAR, bead_law=law)
+    v, (rh, hr) = rigid_gamma(law)
+    for w in (rh, v, hr):
+        sw = c.surface_waves(along_x([w / SOFT.c_R]))
+        roots, sub = sw.omega[0, : sw.count[0]], sw.substrate[0, : sw.count[0]]
+        mixed = (sub > 0.2) & (sub < 0.8)
+        assert mixed.sum() == 2, (w, roots, sub)
+        low, high = roots[mixed]
+        assert low < w < high
+        assert sub[mixed].sum() == pytest.approx(1, abs=0.06)
+
+
 def test_k_zero_has_no_bound_wave_and_the_shape_follows_k():
     c = crystal(SOFT, SHEAR)
     k = np.zeros((2, 3, 3))
