@@ -356,8 +356,17 @@ def surface_response(
         kk, DD = flat[start : start + step], D[start : start + step]
         Zsub = c.substrate.surface_stiffness(kk[:, None, :], w[None, :], c.normal, loss)
         A = DD[:, None] - (wc**2)[None, :, None, None] * np.eye(n)
-        beads = c.coupling @ np.linalg.solve(A, np.broadcast_to(c.coupling.T, A.shape[:2] + (n, 3)))
-        out[start : start + step] = np.linalg.inv(Zsub + (c.stiffness - beads) / c.area)
+        try:
+            rhs = np.broadcast_to(c.coupling.T, A.shape[:2] + (n, 3))
+            beads = c.coupling @ np.linalg.solve(A, rhs)
+            out[start : start + step] = np.linalg.inv(Zsub + (c.stiffness - beads) / c.area)
+            if not np.all(np.isfinite(out[start : start + step])):
+                raise np.linalg.LinAlgError
+        except np.linalg.LinAlgError:
+            raise GranphonError(
+                "omega falls exactly on a bound wave or a bead resonance, where the lossless "
+                "response is infinite: give loss > 0 (e.g. 1e-3) or shift omega"
+            ) from None
     normal = c.normal
     g_nn = np.einsum("i,kmij,j->km", normal, out, normal)
     kmag = np.linalg.norm(flat, axis=-1)[:, None]

@@ -207,6 +207,9 @@ def test_response_has_a_pole_on_each_bound_wave_and_is_passive():
             for x in (wr, 1.02 * wr)
         )
         assert on > 1e3 * off
+    # above the sound line the lossless response is finite (radiation) and positive
+    above = c.surface_response(k, w[w > 1.1 * SOFT.c_t * 60.0], loss=0.0).spectral
+    assert np.all(np.isfinite(above)) and np.all(above > 0)
     # with vanishing loss the loaded compliance is Hermitian below the sound line
     G = c.surface_response(k, [0.5 * SOFT.c_t * 60.0], loss=0.0).green[0, 0]
     np.testing.assert_allclose(G, G.conj().T, atol=1e-10 * np.abs(G).max())
