@@ -16,6 +16,7 @@ from .paper import (
     hertz_figure,
     simulation_figures,
 )
+from .substrates import SUBSTRATE_FIGURES, substrate_figures
 from .summary import SUMMARY, summary_table
 
 __all__ = ["make_all"]
@@ -48,13 +49,16 @@ def make_all(
     from tqdm.auto import tqdm
 
     sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
-    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + LOSS_FIGURES + sims
+    groups = (DISCRETE_FIGURES, CONTINUUM_FIGURES, BOUNDARY_FIGURES, LOSS_FIGURES)
+    groups += (SUBSTRATE_FIGURES,)
+    names = tuple(name for group in groups for name in group) + tuple(sims)
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
         lambda: make_figures(outdir, force=force, progress=False),
         lambda: boundary_figures(outdir, force=force),
         lambda: loss_figures(outdir, force=force),
+        lambda: substrate_figures(outdir, force=force),
     ]
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))
