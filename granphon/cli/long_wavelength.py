@@ -53,6 +53,13 @@ class Command:
             default=0.04,
             help="largest sampled k a (dimensionless) of the fits",
         )
+        g.add_argument(
+            "--relaxed",
+            action="store_true",
+            help="continuum tensors with the internal relaxation of a multi-bead cell (Born's "
+            "method of long waves; exact long-wave sound speeds for HCP and supercells); "
+            "default: the paper's affine lattice sums",
+        )
         g.add_argument("--markdown", action="store_true", help="print a Markdown table")
 
     @staticmethod
@@ -68,11 +75,18 @@ class Command:
         with warnings.catch_warnings():  # the table carries the note
             warnings.simplefilter("ignore", LongWaveWarning)
             lw = long_wavelength(
-                crystal, direction, models=names, ka_max=args.ka_max, miller=args.miller
+                crystal,
+                direction,
+                models=names,
+                ka_max=args.ka_max,
+                miller=args.miller,
+                relaxed=args.relaxed,
             )
+        tensors = "relaxed" if args.relaxed else "affine"
         print(
             f"# {args.lattice}, direction {lw.description}, a = {lw.diameter:.4g} m, "
             + contact_summary(crystal, tex=False)
+            + f", {tensors} tensors"
         )
         print(lw.table("markdown" if args.markdown else "text"))
         return 0

@@ -7,6 +7,9 @@
   and :func:`model` build them by name.
 * :func:`long_wavelength` -- discrete vs continuum phase speeds and optical-branch
   curvatures as ``k -> 0``.
+* :func:`relaxation` -- the internal relaxation of a multi-bead cell (Born's method of
+  long waves), used by ``tensors(crystal, relaxed=True)``;
+  :func:`continuum_sound_speeds` -- a model's exact long-wave sound speeds.
 """
 
 from .long_wavelength import BranchLimit, LongWavelength, long_wavelength
@@ -21,6 +24,8 @@ from .models import (
     SecondGradient,
     model,
 )
+from .relaxation import Relaxation, relaxation
+from .sound import continuum_sound_speeds
 from .tensors import ConstitutiveTensors, central_symmetry_report, tensors, voigt
 
 __all__ = [
@@ -34,10 +39,13 @@ __all__ = [
     "EnhancedMicropolar",
     "LongWavelength",
     "MODELS",
+    "Relaxation",
     "SecondGradient",
     "central_symmetry_report",
+    "continuum_sound_speeds",
     "long_wavelength",
     "model",
+    "relaxation",
     "tensors",
     "voigt",
 ]

@@ -47,6 +47,7 @@ from ..errors import GranphonError, LongWaveWarning, check_int, check_positive
 from ..longwave import long_wave_branches
 from ..spacegroup import read_components, resolve_direction
 from .models import ContinuumInstabilityWarning, model
+from .tensors import tensors
 
 if TYPE_CHECKING:
     from ..crystal import GranularCrystal
@@ -372,6 +373,7 @@ def long_wavelength(
     npoints: int = 8,
     *,
     miller: str | ArrayLike | None = None,
+    relaxed: bool = False,
 ) -> LongWavelength:
     """Compare the k -> 0 behaviour of the discrete model and continuum models.
 
@@ -417,8 +419,9 @@ def long_wavelength(
     ref6 = inphase6 / np.maximum(np.linalg.norm(inphase6, axis=0, keepdims=True), 1e-300)
     branches = {"discrete": _limits(q, om_d, labels_d, a, flat=flat)}
     extra = {"discrete_in_phase_weight": np.linalg.norm(inphase6, axis=0) ** 2}
+    source = tensors(crystal, relaxed=True) if relaxed else crystal
     for name in models:
-        mod = model(name, crystal)
+        mod = model(name, source)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ContinuumInstabilityWarning)
             sol = mod.solve(k, direction=n_hat)

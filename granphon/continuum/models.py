@@ -119,11 +119,16 @@ class ContinuumModes:
     labels: np.ndarray
 
 
-def _as_tensors(source) -> ConstitutiveTensors:
+def _as_tensors(source, relaxed: bool = False) -> ConstitutiveTensors:
     if isinstance(source, ConstitutiveTensors):
+        if relaxed and not source.relaxed:
+            raise GranphonError(
+                "relaxed=True needs the crystal (or tensors(crystal, relaxed=True)), not "
+                "affine ConstitutiveTensors: the relaxation is computed from the crystal"
+            )
         return source
     if hasattr(source, "contacts"):
-        return tensors(source)
+        return tensors(source, relaxed=relaxed)
     raise GranphonError(
         f"a continuum model needs a GranularCrystal or ConstitutiveTensors, got "
         f"{type(source).__name__}: build one with granphon.GranularCrystal(atoms, contact)"
@@ -138,6 +143,9 @@ class ContinuumModel:
     source : GranularCrystal or ConstitutiveTensors
         The crystal (its contact list is read by :func:`granphon.continuum.tensors`)
         or precomputed tensors (which carry ``rho`` in kg/m^3 and ``J`` in kg/m).
+    relaxed : bool
+        Include the internal relaxation of a multi-bead cell in the tensors
+        (:mod:`granphon.continuum.relaxation`); default False, the paper's affine tensors.
     """
 
     #: Short name used by :data:`MODELS`.
@@ -149,8 +157,8 @@ class ContinuumModel:
     #: Whether the model has rotational fields (6 branches) or not (3).
     micropolar = True
 
-    def __init__(self, source):
-        self.tensors = _as_tensors(source)
+    def __init__(self, source, relaxed: bool = False):
+        self.tensors = _as_tensors(source, relaxed)
         t = self.tensors
         if not (np.isfinite(t.rho) and t.rho > 0):
             raise GranphonError(f"mass density rho must be positive, got {t.rho!r} kg/m^3")
@@ -184,7 +192,10 @@ class ContinuumModel:
         Eps = 0.5 * (np.einsum("nl,kc->nklc", s, eye) + np.einsum("nk,lc->nklc", s, eye))
         Ub = 0.5 * (np.einsum("nl,kc->nklc", s, eye) - np.einsum("nk,lc->nklc", s, eye))
         keep = self.keeps
-        sig_U = np.einsum("ijkl,nklc->nijc", t.C, Eps)
+        C = t.C if t.C_antisym is None else t.C + t.C_antisym
+        if not self.micropolar and t.C_classical is not None:
+            C = t.C_classical
+        sig_U = np.einsum("ijkl,nklc->nijc", C, Eps)
         if "E" in keep:
             sig_U = sig_U + np.einsum("ijklmn,Nm,Nn,Nklc->Nijc", t.E, s, s, Eps, optimize=True)
         if "F" in keep:
@@ -355,9 +366,11 @@ MODELS: dict[str, type[ContinuumModel]] = {
 }
 
 
-def model(name: str, crystal: GranularCrystal) -> ContinuumModel:
+def model(name: str, crystal: GranularCrystal, relaxed: bool = False) -> ContinuumModel:
     """Build the continuum model ``name`` ("classical", "cosserat", "enhanced",
-    "second-gradient") of ``crystal`` (a GranularCrystal or ConstitutiveTensors)."""
+    "second-gradient") of ``crystal`` (a GranularCrystal or ConstitutiveTensors);
+    ``relaxed=True`` includes the internal relaxation of the cell
+    (:mod:`granphon.continuum.relaxation`)."""
     key = name.strip().lower() if isinstance(name, str) else name
     aliases = {
         "enhanced-micropolar": "enhanced",
@@ -368,4 +381,4 @@ def model(name: str, crystal: GranularCrystal) -> ContinuumModel:
     key = aliases.get(key, key)
     if key not in MODELS:
         raise GranphonError(f"unknown continuum model {name!r}: choose one of {', '.join(MODELS)}")
-    return MODELS[key](crystal)
+    return MODELS[key](crystal, relaxed=relaxed)

@@ -117,6 +117,17 @@ class ConstitutiveTensors:
         strain to a bead's net force (internal strain).
     diameter : float
         Mean bead diameter, m (a length scale for reports).
+    C_antisym : ndarray (3, 3, 3, 3) or None
+        Antisymmetric (in ``ij``) part of ``d sigma_ij / d eps_kl`` (Pa): the torque a
+        strain exerts through a strain-spin coupling.  None for the paper's (affine)
+        tensors, which drop it (eq. ``eqC2``); set by ``relaxed=True``
+        (:func:`granphon.continuum.relaxation.relaxed_tensors`).
+    C_classical : ndarray (3, 3, 3, 3) or None
+        Stiffness (Pa) of the classical model when it differs from ``C``: with
+        ``relaxed=True`` the spin is condensed too (``C - L K^-1 L``, a Cauchy medium).
+        None: the classical model uses ``C``.
+    relaxed : bool
+        True if the internal relaxation of the cell is included (C, C_raw, M).
     """
 
     C: np.ndarray
@@ -139,6 +150,9 @@ class ConstitutiveTensors:
     k_scale: float = 1.0
     g_scale: float = 1.0
     per_bead: dict = field(default_factory=dict, repr=False)
+    C_antisym: np.ndarray | None = field(default=None, repr=False)
+    C_classical: np.ndarray | None = field(default=None, repr=False)
+    relaxed: bool = False
 
     def voigt(self, order: str = "paper") -> np.ndarray:
         """Voigt 6x6 of the symmetrised ``C`` (Pa); ``order`` ``"paper"`` or ``"standard"``."""
@@ -177,7 +191,7 @@ def _sums(b, K, G, eps):
     return out
 
 
-def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
+def tensors(crystal: GranularCrystal, relaxed: bool = False) -> ConstitutiveTensors:
     """Constitutive tensors of a :class:`~granphon.GranularCrystal` by the defining
     lattice sums (paper, eqs. ``eqC``, ``eqC2``, ``eqM``, ``eqP``, ``eqQtensorFCC``,
     ``eqStensorFCC`` and the unlabelled D, E, F, N, R, T of Sec. V).
@@ -186,11 +200,19 @@ def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
     cell), divided by ``2 * crystal.volume``.  ``rho = sum m / V_cell`` (kg/m^3) and
     ``J = sum I / V_cell`` (kg/m).
 
+    With ``relaxed=True`` the internal relaxation of a multi-bead cell (Born's method of
+    long waves) is included in ``C``, ``C_raw`` and ``M`` (and ``C_antisym``), see
+    :mod:`granphon.continuum.relaxation`: then the long-wave sound speeds of the
+    micropolar models equal the lattice's.  For one bead per cell (FCC, BCC, SC) it
+    changes nothing.
+
     Raises
     ------
     GranphonError
         If the crystal has no contacts (its continuum limit is undefined).
     """
+    if not isinstance(relaxed, (bool, np.bool_)):
+        raise GranphonError(f"relaxed must be True or False, got {relaxed!r}")
     c = getattr(crystal, "contacts", None)
     if c is None or len(c) == 0:
         raise GranphonError(
@@ -233,7 +255,7 @@ def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
     gmax = float(max(np.max(np.abs(c.g_b)), np.max(np.abs(c.g_t))))
     mass = float(np.sum(crystal.mass))
     inertia = float(np.sum(crystal.inertia))
-    return ConstitutiveTensors(
+    affine = ConstitutiveTensors(
         C=C,
         C_raw=C_raw,
         D=s["D"] / V,
@@ -255,6 +277,11 @@ def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
         g_scale=max(gmax, kmax * a**2),
         per_bead=per_bead,
     )
+    if not relaxed:
+        return affine
+    from .relaxation import relaxed_tensors
+
+    return relaxed_tensors(affine, crystal)
 
 
 def central_symmetry_report(t: ConstitutiveTensors, rtol: float = 1e-10) -> dict:
