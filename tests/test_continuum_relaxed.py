@@ -19,7 +19,7 @@ from granphon.continuum import long_wavelength, model, tensors
 from granphon.continuum.relaxation import (
     affine_forces,
     gamma_stiffness,
-    relaxation,
+    internal_relaxation,
 )
 from granphon.continuum.sound import continuum_sound_speeds
 from granphon.spacegroup import miller_direction
@@ -91,7 +91,7 @@ def test_bravais_cells_do_not_relax(cells):
         ref = getattr(affine, name)
         np.testing.assert_allclose(getattr(relaxed, name), ref, atol=1e-12 * np.abs(ref).max())
     np.testing.assert_allclose(relaxed.C_antisym, 0.0, atol=1e-12 * np.abs(affine.M).max())
-    assert np.abs(relaxation(cr).response).max() < 1e-12 * A
+    assert np.abs(internal_relaxation(cr).response).max() < 1e-12 * A
 
 
 class KeyedLaw(ContactLaw):
@@ -139,7 +139,7 @@ def test_disordered_supercell_effective_medium(disordered):
 def test_internal_response_is_an_equilibrium_on_the_internal_subspace(disordered):
     """The response x: zero mass- (inertia-) weighted mean, K0 x + F has no internal
     component (it lies in the span of the constraints), and it lowers the energy."""
-    r = relaxation(disordered)
+    r = internal_relaxation(disordered)
     x, F = r.response, affine_forces(disordered)
     n = disordered.n_beads
     xb = x.reshape(n, 6, 12)
@@ -156,7 +156,7 @@ def test_internal_response_is_an_equilibrium_on_the_internal_subspace(disordered
         rot - rot.mean(axis=0), 0, atol=1e-9 * scale / disordered.inertia.min()
     )
     # dense (eigen pseudo-inverse) and sparse (bordered LU) solutions agree
-    sparse = relaxation(disordered, method="sparse")
+    sparse = internal_relaxation(disordered, method="sparse")
     np.testing.assert_allclose(sparse.dC, r.dC, rtol=0, atol=1e-11 * np.abs(r.dC).max())
     np.testing.assert_allclose(sparse.response, x, rtol=0, atol=1e-10 * np.abs(x).max())
 
@@ -168,7 +168,7 @@ def test_relaxed_bad_input():
     with pytest.raises(gp.GranphonError, match="relaxed=True needs the crystal"):
         model("enhanced", tensors(cr), relaxed=True)
     with pytest.raises(gp.GranphonError, match="method must be"):
-        relaxation(cr, method="cholesky")
+        internal_relaxation(cr, method="cholesky")
     with pytest.raises(gp.GranphonError, match="non-zero"):
         continuum_sound_speeds(model("enhanced", cr), [0.0, 0.0, 0.0])
 

@@ -7,7 +7,7 @@
   and :func:`model` build them by name.
 * :func:`long_wavelength` -- discrete vs continuum phase speeds and optical-branch
   curvatures as ``k -> 0``.
-* :func:`relaxation` -- the internal relaxation of a multi-bead cell (Born's method of
+* :func:`internal_relaxation` -- the internal relaxation of a multi-bead cell (Born's method of
   long waves), used by ``tensors(crystal, relaxed=True)``;
   :func:`continuum_sound_speeds` -- a model's exact long-wave sound speeds.
 """
@@ -24,7 +24,7 @@ from .models import (
     SecondGradient,
     model,
 )
-from .relaxation import Relaxation, relaxation
+from .relaxation import Relaxation, internal_relaxation
 from .sound import continuum_sound_speeds
 from .tensors import ConstitutiveTensors, central_symmetry_report, tensors, voigt
 
@@ -45,7 +45,7 @@ __all__ = [
     "continuum_sound_speeds",
     "long_wavelength",
     "model",
-    "relaxation",
+    "internal_relaxation",
     "tensors",
     "voigt",
 ]

@@ -56,7 +56,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Relaxation",
-    "relaxation",
+    "internal_relaxation",
     "gamma_stiffness",
     "affine_forces",
     "relaxed_tensors",
@@ -190,7 +190,7 @@ def _solve_sparse(crystal: GranularCrystal, F: np.ndarray) -> np.ndarray:
     return x
 
 
-def relaxation(crystal: GranularCrystal, method: str = "auto") -> Relaxation:
+def internal_relaxation(crystal: GranularCrystal, method: str = "auto") -> Relaxation:
     """The internal relaxation of ``crystal`` (module docstring): the changes of ``C``,
     the strain-spin coupling and the spin stiffness (Pa) and the internal response.
 
@@ -243,7 +243,7 @@ def relaxed_tensors(affine: ConstitutiveTensors, crystal: GranularCrystal, metho
     """
     from dataclasses import replace
 
-    r = relaxation(crystal, method)
+    r = internal_relaxation(crystal, method)
     eps = _levi_civita()
     L = 0.5 * (affine.M + affine.M.transpose(1, 0, 2)) + r.dL
     K = r.K_affine + r.dK
