@@ -21,7 +21,8 @@ from granphon.continuum.relaxation import (
     gamma_stiffness,
     internal_relaxation,
 )
-from granphon.continuum.sound import continuum_sound_speeds
+from granphon.continuum.sound import _coefficients, continuum_sound_speeds
+from granphon.longwave import long_wave_expansion
 from granphon.spacegroup import miller_direction
 from granphon.velocity import sound_speeds
 
@@ -60,17 +61,64 @@ def test_hcp_relaxed_sound_speeds_equal_the_lattice_in_every_direction(hcp):
     assert 1e-4 < np.max(affine / discrete - 1) < 2e-4  # the issue's 1.4e-4, now removed
 
 
-def test_hcp_relaxation_softens_only_the_elastic_tensor(hcp):
+def test_hcp_relaxation_softens_c_and_relaxes_q_at_the_spin_frequency(hcp):
     affine, relaxed = tensors(hcp), tensors(hcp, relaxed=True)
     scale = np.abs(affine.M).max()
     # by D3h site symmetry a uniform rotation pushes neither bead: M is not relaxed
     np.testing.assert_allclose(relaxed.M, affine.M, rtol=0, atol=1e-12 * scale)
     np.testing.assert_allclose(relaxed.C_antisym, 0.0, atol=1e-12 * scale)
-    for name in ("P", "Q", "S", "E", "F"):
+    for name in ("P", "S", "E", "F"):
         np.testing.assert_array_equal(getattr(relaxed, name), getattr(affine, name))
     dV = relaxed.voigt("standard") - affine.voigt("standard")
     assert np.abs(dV).max() > 1e-5 * np.abs(affine.voigt()).max()
-    assert relaxed.relaxed and not affine.relaxed
+    assert np.abs(relaxed.Q - affine.Q).max() > 1e-3 * KS * A  # the couple stress relaxes
+    assert relaxed.relaxed and relaxed.spin_relaxed and not affine.relaxed
+
+
+def _discrete_spin_curvature(crystal, dirs):
+    """Exact second-order degenerate perturbation theory of D(q n) about the three
+    spin modes (in-phase rotation, an eigenmode of D(0) at omega_0^2): eigenvalues of
+    the q^2 coefficient of omega^2 ((rad/s)^2 m^2) per direction, ascending; omega_0^2."""
+    exp = long_wave_expansion(crystal)
+    lam, vec = np.linalg.eigh(exp.d0)
+    inphase = np.zeros((crystal.n_beads, 6))
+    inphase[:, 3] = np.sqrt(crystal.inertia)
+    inphase = inphase.ravel() / np.linalg.norm(inphase)
+    w02 = inphase @ exp.d0 @ inphase
+    spin = np.abs(lam - w02) < 1e-8 * w02
+    P, Q = vec[:, spin], vec[:, ~spin]
+    out = []
+    for n in dirs:
+        R = np.einsum("c,cxy->xy", n, exp.r)
+        S = np.einsum("c,d,cdxy->xy", n, n, exp.s)
+        RP = Q.T @ R @ P
+        m = -0.5 * P.T @ S @ P + RP.T @ (RP / (w02 - lam[~spin])[:, None])
+        out.append(np.linalg.eigvalsh(0.5 * (m + m.T)))
+    return np.array(out), w02
+
+
+def _continuum_spin_curvature(mod, dirs):
+    """The same for a continuum model, from the exact polynomial coefficients of its
+    plane-wave operator (translations at 0, spin block at omega_0^2)."""
+    H = _coefficients(mod, dirs, 1.0 / A)
+    w02 = np.linalg.eigvals(H[0][:, 3:, 3:]).real.mean(axis=-1)
+    H1 = H[1]
+    m = H[2][:, 3:, 3:] + H1[:, 3:, :3] @ H1[:, :3, 3:] / w02[:, None, None]
+    return np.sort(np.linalg.eigvals(m).real, axis=-1), w02
+
+
+def test_hcp_relaxed_spin_curvature_equals_the_lattice_in_every_direction(hcp):
+    """320 beta of the three rotational branches: enhanced (relaxed) = lattice, from
+    perturbation theory on both sides (no fit); affine and static differ."""
+    dirs = _directions(atoms=hcp.atoms)
+    disc, w02 = _discrete_spin_curvature(hcp, dirs)
+    beta = 320 / (2 * w02 * A**2)  # omega = omega_0 (1 + beta (q a)^2)
+    rel, w02c = _continuum_spin_curvature(model("enhanced", hcp, relaxed=True), dirs)
+    np.testing.assert_allclose(w02c, w02, rtol=1e-10)
+    np.testing.assert_allclose(rel * beta, disc * beta, rtol=0, atol=1e-8)
+    aff, _ = _continuum_spin_curvature(model("enhanced", hcp), dirs)
+    err = np.abs(aff - disc).max() * beta
+    assert 0.08 < err < 0.17  # the issue's 0.16/320 (rolling), 0.083/320 (frictional)
 
 
 def test_long_wavelength_relaxed_matches_the_lattice_speeds(hcp):
@@ -129,6 +177,9 @@ def test_disordered_supercell_effective_medium(disordered):
     assert lam.min() > -1e-12 * np.abs(affine.C).max() and lam.max() > 1e-3 * np.abs(V).max()
     # a disordered cell couples strain and spin: here C_antisym and the relaxed M matter
     assert np.abs(relaxed.C_antisym).max() > 1e-4 * np.abs(affine.M).max()
+    # a uniform rotation pushes the beads: no spin eigenmode, Q stays affine
+    assert not relaxed.spin_relaxed
+    np.testing.assert_array_equal(relaxed.Q, affine.Q)
     dirs = _directions(n=20, seed=8)
     discrete = sound_speeds(disordered, dirs)
     for name, c in _speeds(relaxed, ("classical",) + MICROPOLAR, dirs).items():

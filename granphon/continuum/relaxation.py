@@ -52,14 +52,12 @@ from ..errors import GranphonError
 
 if TYPE_CHECKING:
     from ..crystal import GranularCrystal
-    from .tensors import ConstitutiveTensors
 
 __all__ = [
     "Relaxation",
     "internal_relaxation",
     "gamma_stiffness",
     "affine_forces",
-    "relaxed_tensors",
     "DENSE_MAX_BEADS",
 ]
 
@@ -221,43 +219,3 @@ def internal_relaxation(crystal: GranularCrystal, method: str = "auto") -> Relax
     rot = _constraints(crystal)[:, 3:] / np.repeat(crystal.inertia, 6)[:, None]  # B_W
     K_aff = rot.T @ Fw / V
     return Relaxation(dC, dL, dK, 0.5 * (K_aff + K_aff.T), x, method)
-
-
-def _levi_civita() -> np.ndarray:
-    eps = np.zeros((3, 3, 3))
-    eps[0, 1, 2] = eps[1, 2, 0] = eps[2, 0, 1] = 1.0
-    eps[0, 2, 1] = eps[2, 1, 0] = eps[1, 0, 2] = -1.0
-    return eps
-
-
-def relaxed_tensors(affine: ConstitutiveTensors, crystal: GranularCrystal, method: str = "auto"):
-    """The constitutive tensors with the internal relaxation included (module docstring).
-
-    From the energy density ``W(eps, Pi) = eps C eps / 2 + eps L Pi + Pi K Pi / 2`` of a
-    homogeneous deformation, relaxed: ``C + dC``; the Cauchy stress
-    ``sigma_ij = dW/d eps_ij - eps_kij (dW/d Pi_k) / 2`` gives ``M_ijm = L_ijm -
-    eps_kij K_km / 2`` and the antisymmetric strain part ``C_antisym_ijkl = -eps_mij
-    L_klm / 2`` (zero when ``L = 0``, e.g. HCP); the classical model, which has no
-    rotation field, uses ``C_classical = C - L K^-1 L`` (the spin condensed as well); the
-    gradient tensors D, E, F, N, P, Q, R, S, T stay affine.
-    """
-    from dataclasses import replace
-
-    r = internal_relaxation(crystal, method)
-    eps = _levi_civita()
-    L = 0.5 * (affine.M + affine.M.transpose(1, 0, 2)) + r.dL
-    K = r.K_affine + r.dK
-    M = L - 0.5 * np.einsum("kij,km->ijm", eps, K)
-    C_antisym = -0.5 * np.einsum("mij,klm->ijkl", eps, L)
-    C = affine.C + r.dC
-    # classical (Cauchy) medium: the spin is internal too, W(eps) = min over Pi
-    C_classical = C - np.einsum("ijm,mn,kln->ijkl", L, np.linalg.pinv(K), L)
-    return replace(
-        affine,
-        C=C,
-        C_classical=0.5 * (C_classical + C_classical.transpose(2, 3, 0, 1)),
-        C_raw=affine.C_raw + r.dC,
-        M=M,
-        C_antisym=C_antisym,
-        relaxed=True,
-    )

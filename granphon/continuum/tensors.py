@@ -121,13 +121,16 @@ class ConstitutiveTensors:
         Antisymmetric (in ``ij``) part of ``d sigma_ij / d eps_kl`` (Pa): the torque a
         strain exerts through a strain-spin coupling.  None for the paper's (affine)
         tensors, which drop it (eq. ``eqC2``); set by ``relaxed=True``
-        (:func:`granphon.continuum.relaxation.relaxed_tensors`).
+        (:func:`granphon.continuum.relaxed.relaxed_tensors`).
     C_classical : ndarray (3, 3, 3, 3) or None
         Stiffness (Pa) of the classical model when it differs from ``C``: with
         ``relaxed=True`` the spin is condensed too (``C - L K^-1 L``, a Cauchy medium).
         None: the classical model uses ``C``.
     relaxed : bool
-        True if the internal relaxation of the cell is included (C, C_raw, M).
+        True if the internal relaxation of the cell is included (C, C_raw, M; static).
+    spin_relaxed : bool
+        True if ``Q`` also includes the relaxation at the spin frequency (exact ``k^2``
+        curvature of the rotational branches; :mod:`granphon.continuum.spin_relaxation`).
     """
 
     C: np.ndarray
@@ -153,6 +156,7 @@ class ConstitutiveTensors:
     C_antisym: np.ndarray | None = field(default=None, repr=False)
     C_classical: np.ndarray | None = field(default=None, repr=False)
     relaxed: bool = False
+    spin_relaxed: bool = False
 
     def voigt(self, order: str = "paper") -> np.ndarray:
         """Voigt 6x6 of the symmetrised ``C`` (Pa); ``order`` ``"paper"`` or ``"standard"``."""
@@ -201,10 +205,11 @@ def tensors(crystal: GranularCrystal, relaxed: bool = False) -> ConstitutiveTens
     ``J = sum I / V_cell`` (kg/m).
 
     With ``relaxed=True`` the internal relaxation of a multi-bead cell (Born's method of
-    long waves) is included in ``C``, ``C_raw`` and ``M`` (and ``C_antisym``), see
-    :mod:`granphon.continuum.relaxation`: then the long-wave sound speeds of the
-    micropolar models equal the lattice's.  For one bead per cell (FCC, BCC, SC) it
-    changes nothing.
+    long waves) is included in ``C``, ``C_raw`` and ``M`` (and ``C_antisym``,
+    ``C_classical``), and where well defined in ``Q`` at the spin frequency, see
+    :mod:`granphon.continuum.relaxed`: then the long-wave sound speeds of every model
+    equal the lattice's (and, with ``spin_relaxed``, the curvature of the rotational
+    branches).  For one bead per cell (FCC, BCC, SC) it changes nothing.
 
     Raises
     ------
@@ -279,7 +284,7 @@ def tensors(crystal: GranularCrystal, relaxed: bool = False) -> ConstitutiveTens
     )
     if not relaxed:
         return affine
-    from .relaxation import relaxed_tensors
+    from .relaxed import relaxed_tensors
 
     return relaxed_tensors(affine, crystal)
 
