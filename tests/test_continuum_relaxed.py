@@ -220,6 +220,12 @@ def test_relaxed_bad_input():
         model("enhanced", tensors(cr), relaxed=True)
     with pytest.raises(gp.GranphonError, match="method must be"):
         internal_relaxation(cr, method="cholesky")
+    with pytest.warns(gp.MechanismWarning):
+        frictionless = gp.GranularCrystal(gp.hcp(A, RHO), gp.LinearContact(KN, 0.0))
+    with pytest.raises(gp.GranphonError, match="method='dense'"):
+        internal_relaxation(frictionless, method="sparse")
+    dense = tensors(frictionless, relaxed=True)  # the pseudo-inverse drops the free spins
+    assert np.all(np.isfinite(dense.C)) and not dense.spin_relaxed
     with pytest.raises(gp.GranphonError, match="non-zero"):
         continuum_sound_speeds(model("enhanced", cr), [0.0, 0.0, 0.0])
 

@@ -38,7 +38,10 @@ Small cells (up to :data:`DENSE_MAX_BEADS` beads) are solved densely (eigenvalue
 pseudo-inverse on the internal subspace, so that zero modes there, e.g. gear modes,
 are dropped rather than inverted); larger ones by a sparse LU factorisation
 (:func:`scipy.sparse.linalg.splu`) of the bordered system above, whose cost grows
-about linearly with the number of beads for a packing.
+about linearly with the number of beads for a packing (a 2048-bead supercell takes
+seconds).  The sparse path refuses degrees of freedom without any stiffness (free
+rotations with ``k_s = 0``); along other internal zero modes (mechanisms) its response
+is arbitrary, but no force acts along them, so the tensors are unaffected.
 """
 
 from __future__ import annotations
@@ -164,6 +167,14 @@ def _solve_sparse(crystal: GranularCrystal, F: np.ndarray) -> np.ndarray:
     from scipy.sparse.linalg import splu
 
     K = gamma_stiffness(crystal)
+    free = np.flatnonzero(K.diagonal() <= 0)
+    if len(free):
+        raise GranphonError(
+            f"{len(free)} degrees of freedom of the cell have no stiffness at all (e.g. bead "
+            f"{free[0] // 6}: free rotations with k_s = 0, or a bead without contacts), so the "
+            "sparse bordered system is singular: use method='dense' (a pseudo-inverse, for "
+            f"cells of a few hundred beads) or remove the free beads"
+        )
     s = _jacobi(K)
     S = sp.diags(s)
     C = _constraints(crystal) * s[:, None]
