@@ -206,10 +206,12 @@ def test_internal_response_is_an_equilibrium_on_the_internal_subspace(disordered
     np.testing.assert_allclose(
         rot - rot.mean(axis=0), 0, atol=1e-9 * scale / disordered.inertia.min()
     )
-    # dense (eigen pseudo-inverse) and sparse (bordered LU) solutions agree
-    sparse = internal_relaxation(disordered, method="sparse")
-    np.testing.assert_allclose(sparse.dC, r.dC, rtol=0, atol=1e-11 * np.abs(r.dC).max())
-    np.testing.assert_allclose(sparse.response, x, rtol=0, atol=1e-10 * np.abs(x).max())
+    # dense (eigen pseudo-inverse), sparse (bordered LU) and iterative (projected
+    # conjugate gradients) solutions agree
+    for method in ("sparse", "iterative"):
+        other = internal_relaxation(disordered, method=method)
+        np.testing.assert_allclose(other.dC, r.dC, rtol=0, atol=1e-11 * np.abs(r.dC).max())
+        np.testing.assert_allclose(other.response, x, rtol=0, atol=1e-9 * np.abs(x).max())
 
 
 def test_relaxed_bad_input():

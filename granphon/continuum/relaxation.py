@@ -66,6 +66,8 @@ __all__ = [
 
 #: Cells with up to this many beads are condensed densely; larger ones sparsely.
 DENSE_MAX_BEADS = 64
+#: Relative residual of the conjugate-gradient path (method="iterative").
+ITERATIVE_RTOL = 1e-12
 #: Eigenvalues of the internal stiffness below this fraction of the largest are zero.
 ZERO_TOLERANCE = 1e-10
 
@@ -199,6 +201,46 @@ def _solve_sparse(crystal: GranularCrystal, F: np.ndarray) -> np.ndarray:
     return x
 
 
+def _solve_iterative(
+    crystal: GranularCrystal, F: np.ndarray, rtol: float = ITERATIVE_RTOL
+) -> np.ndarray:
+    """Same by conjugate gradients on the internal subspace (Jacobi-scaled, the six
+    constraint directions projected out), all right-hand sides at once; memory and
+    cost per iteration linear in the number of beads."""
+    K = gamma_stiffness(crystal)
+    s = _jacobi(K)
+    A = (K.multiply(s[:, None]).multiply(s[None, :])).tocsr()
+    Q, _ = np.linalg.qr(_constraints(crystal) * s[:, None])
+
+    def proj(V):
+        return V - Q @ (Q.T @ V)
+
+    b = -proj(s[:, None] * F)
+    y = np.zeros_like(b)
+    r = b.copy()
+    p = r.copy()
+    rr = np.sum(r * r, axis=0)
+    tol = (rtol * np.sqrt(rr.max(initial=0.0))) ** 2
+    active = rr > tol
+    for _ in range(max(1000, 20 * int(np.sqrt(len(b))))):
+        if not active.any():
+            break
+        Ap = proj(A @ p[:, active])
+        alpha = rr[active] / np.sum(p[:, active] * Ap, axis=0)
+        y[:, active] += alpha * p[:, active]
+        r[:, active] -= alpha * Ap
+        rn = np.sum(r[:, active] ** 2, axis=0)
+        p[:, active] = r[:, active] + (rn / rr[active]) * p[:, active]
+        rr[active] = rn
+        active[active] = rn > tol
+    else:
+        raise GranphonError(
+            "conjugate gradients did not converge on the internal stiffness (a soft or "
+            "singular cell: rattlers, mechanisms); use method='sparse' or 'dense'"
+        )
+    return s[:, None] * y
+
+
 def internal_relaxation(crystal: GranularCrystal, method: str = "auto") -> Relaxation:
     """The internal relaxation of ``crystal`` (module docstring): the changes of ``C``,
     the strain-spin coupling and the spin stiffness (Pa) and the internal response.
@@ -206,15 +248,18 @@ def internal_relaxation(crystal: GranularCrystal, method: str = "auto") -> Relax
     ``method`` is ``"dense"``, ``"sparse"`` or ``"auto"`` (dense up to
     :data:`DENSE_MAX_BEADS` beads).
     """
-    if method not in ("auto", "dense", "sparse"):
-        raise GranphonError(f"method must be 'auto', 'dense' or 'sparse', got {method!r}")
+    solvers = {"dense": _solve_dense, "sparse": _solve_sparse, "iterative": _solve_iterative}
+    if method != "auto" and method not in solvers:
+        raise GranphonError(
+            f"method must be 'auto', 'dense', 'sparse' or 'iterative', got {method!r}"
+        )
     if method == "auto":
         method = "dense" if crystal.n_beads <= DENSE_MAX_BEADS else "sparse"
     F = affine_forces(crystal)
     if crystal.n_beads == 1:  # one bead per cell: no internal coordinates
         x = np.zeros_like(F)
     else:
-        x = (_solve_dense if method == "dense" else _solve_sparse)(crystal, F)
+        x = solvers[method](crystal, F)
     V = crystal.volume
     # strain columns: symmetric part of the displacement gradient
     Fs = F[:, :9].reshape(-1, 3, 3)

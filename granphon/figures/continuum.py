@@ -118,7 +118,11 @@ def _path_figure() -> Figure:
 
 
 def model_curvatures(
-    crystal: GranularCrystal, name: str, directions: ArrayLike, qa: float = 0.02
+    crystal: GranularCrystal,
+    name: str,
+    directions: ArrayLike,
+    qa: float = 0.02,
+    relaxed: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
     """``beta`` of a continuum model's three optical branches (``omega ~ omega_0 (1 +
     beta (k a)^2)``) along consecutive ``directions`` (N, 3), each branch followed from
@@ -127,12 +131,13 @@ def model_curvatures(
 
     ``beta`` is a Richardson extrapolation of ``(omega(q) - omega_0) / (omega_0 (q a)^2)``
     from ``q a`` and ``2 q a``.  Returns ``beta`` (N, 3) and the mode labels (N, 3) at
-    ``q a``.
+    ``q a``.  ``relaxed`` builds the model from the relaxed tensors
+    (:mod:`granphon.continuum.relaxed`).
     """
     from ..bands import connect_bands
     from ..continuum import model
 
-    mod = model(name, crystal)
+    mod = model(name, crystal, relaxed=relaxed)
     a = float(np.mean(crystal.diameter))
     d = np.asarray(directions, float)
     d = d / np.linalg.norm(d, axis=1, keepdims=True)
@@ -195,6 +200,12 @@ def _directions_panel(ax, lattice: str, title: str, direction) -> None:
                 ax.plot(deg, 320 * beta[:, b], ls=st["ls"], lw=st["lw"], **kw)
         if name == "cosserat":
             ends.append((deg[-1], 320 * beta[-1], [f"{s}" for s in labels[-1]], "right"))
+    if lattice == "hcp":  # two beads per cell: the affine tensors miss the relaxation
+        beta, _ = model_curvatures(cr, "enhanced", dirs, relaxed=True)
+        color = MODEL_STYLES["enhanced"]["color"]
+        for b in range(3):
+            label = "enhanced, relaxed tensors (HCP)" if b == 0 else None
+            ax.plot(deg[1::2], 320 * beta[1::2, b], "x", ms=5, color=color, label=label)
     ax.set_title(title, fontsize="medium")
     ax.set_xlabel("direction angle (degrees)")
     ax.set_ylabel(r"$320\,\beta$")
