@@ -4,7 +4,8 @@ supercell, against the affine lattice sums of the same crystal, measured in the 
     python benchmarks/bench_relaxed.py [--beads 2048] [--repeat 2]
 
 The internal relaxation is a sparse LU of the bordered Gamma-point stiffness (6n + 6
-unknowns, 12 right-hand sides); for comparison the dense eigen pseudo-inverse is timed
+unknowns, 12 right-hand sides) or projected conjugate gradients (method="iterative",
+the default above 1024 beads); for comparison the dense eigen pseudo-inverse is timed
 on a 256-bead cell (it grows as n^3).
 """
 
@@ -39,8 +40,13 @@ def main() -> None:
     big = supercell(args.beads)
     t_aff = best_of(lambda: tensors(big), args.repeat)
     t_rel = best_of(lambda: internal_relaxation(big, method="sparse"), args.repeat)
+    t_cg = best_of(lambda: internal_relaxation(big, method="iterative"), args.repeat)
     print(f"{big.n_beads}-bead polydisperse HCP supercell, best of {args.repeat}")
     print(f"  affine tensors (lattice sums)   {t_aff:8.3f} s")
+    print(
+        f"  internal relaxation (CG)        {t_cg:8.3f} s   (relaxation / affine = "
+        f"{t_cg / t_aff:.2f}x)"
+    )
     print(
         f"  internal relaxation (sparse LU) {t_rel:8.3f} s   (relaxation / affine = "
         f"{t_rel / t_aff:.2f}x)"

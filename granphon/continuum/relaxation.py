@@ -37,11 +37,13 @@ on the strain and the spin only.
 Small cells (up to :data:`DENSE_MAX_BEADS` beads) are solved densely (eigenvalue
 pseudo-inverse on the internal subspace, so that zero modes there, e.g. gear modes,
 are dropped rather than inverted); larger ones by a sparse LU factorisation
-(:func:`scipy.sparse.linalg.splu`) of the bordered system above, whose cost grows
-about linearly with the number of beads for a packing (a 2048-bead supercell takes
-seconds).  The sparse path refuses degrees of freedom without any stiffness (free
-rotations with ``k_s = 0``); along other internal zero modes (mechanisms) its response
-is arbitrary, but no force acts along them, so the tensors are unaffected.
+(:func:`scipy.sparse.linalg.splu`, COLAMD) of the bordered system above (up to
+:data:`SPARSE_MAX_BEADS`; a 2048-bead supercell takes seconds), and the largest by
+conjugate gradients on the internal subspace (Jacobi-scaled, the constraint directions
+projected out; memory and cost per iteration linear in the number of beads).  The
+sparse path refuses degrees of freedom without any stiffness (free rotations with
+``k_s = 0``); along other internal zero modes (mechanisms) the sparse and iterative
+responses are arbitrary, but no force acts along them, so the tensors are unaffected.
 """
 
 from __future__ import annotations
@@ -62,10 +64,15 @@ __all__ = [
     "gamma_stiffness",
     "affine_forces",
     "DENSE_MAX_BEADS",
+    "SPARSE_MAX_BEADS",
 ]
 
 #: Cells with up to this many beads are condensed densely; larger ones sparsely.
 DENSE_MAX_BEADS = 64
+#: Up to this many beads the sparse LU is used by ``method="auto"``; above, conjugate
+#: gradients (the LU's fill grows faster than linearly: 2048 beads ~5 s, 8112 ~400 s and
+#: 3.7 GB, against ~13 s for conjugate gradients).
+SPARSE_MAX_BEADS = 1024
 #: Relative residual of the conjugate-gradient path (method="iterative").
 ITERATIVE_RTOL = 1e-12
 #: Eigenvalues of the internal stiffness below this fraction of the largest are zero.
@@ -92,7 +99,7 @@ class Relaxation:
         every bead: columns ``3 c + l`` per unit ``d u_c / d x_l`` (m), ``9 + m`` per unit
         rotation ``w_m`` (rad); mass- and inertia-weighted means are zero.
     method : str
-        ``"dense"`` or ``"sparse"``.
+        ``"dense"``, ``"sparse"`` or ``"iterative"``.
     """
 
     dC: np.ndarray
@@ -245,8 +252,10 @@ def internal_relaxation(crystal: GranularCrystal, method: str = "auto") -> Relax
     """The internal relaxation of ``crystal`` (module docstring): the changes of ``C``,
     the strain-spin coupling and the spin stiffness (Pa) and the internal response.
 
-    ``method`` is ``"dense"``, ``"sparse"`` or ``"auto"`` (dense up to
-    :data:`DENSE_MAX_BEADS` beads).
+    ``method`` is ``"dense"`` (eigen pseudo-inverse), ``"sparse"`` (LU of the bordered
+    system), ``"iterative"`` (projected conjugate gradients) or ``"auto"``: dense up to
+    :data:`DENSE_MAX_BEADS` beads, sparse up to :data:`SPARSE_MAX_BEADS`, iterative
+    above.
     """
     solvers = {"dense": _solve_dense, "sparse": _solve_sparse, "iterative": _solve_iterative}
     if method != "auto" and method not in solvers:
@@ -254,7 +263,10 @@ def internal_relaxation(crystal: GranularCrystal, method: str = "auto") -> Relax
             f"method must be 'auto', 'dense', 'sparse' or 'iterative', got {method!r}"
         )
     if method == "auto":
-        method = "dense" if crystal.n_beads <= DENSE_MAX_BEADS else "sparse"
+        n = crystal.n_beads
+        method = (
+            "dense" if n <= DENSE_MAX_BEADS else "sparse" if n <= SPARSE_MAX_BEADS else "iterative"
+        )
     F = affine_forces(crystal)
     if crystal.n_beads == 1:  # one bead per cell: no internal coordinates
         x = np.zeros_like(F)
