@@ -187,6 +187,21 @@ def test_disordered_supercell_effective_medium(disordered):
     assert np.max(np.abs(_speeds(affine, ("enhanced",), dirs)["enhanced"] / discrete - 1)) > 1e-3
 
 
+def test_polydisperse_hertz_supercell_effective_medium_is_finite_symmetric_positive():
+    """Diameters spread by 1e-3 (Hertz-Mindlin stiffness per contact), 32-bead HCP."""
+    atoms = gp.hcp(A, RHO).repeat((2, 2, 4))
+    rng = np.random.default_rng(11)
+    atoms.set_array("diameter", A * (1 + 1e-3 * rng.normal(size=len(atoms))))
+    cr = gp.GranularCrystal(atoms, gp.HertzMindlin(63e9, 0.2, 1.0), tolerance=1e-2)
+    affine, relaxed = tensors(cr), tensors(cr, relaxed=True)
+    V = relaxed.voigt("standard")
+    assert np.all(np.isfinite(V)) and np.all(np.isfinite(relaxed.M))
+    np.testing.assert_allclose(V, V.T, atol=1e-12 * np.abs(V).max())
+    assert np.linalg.eigvalsh(V).min() > 0.1 * np.abs(V).max()
+    soft = (affine.C - relaxed.C).reshape(9, 9)
+    assert np.linalg.eigvalsh(0.5 * (soft + soft.T)).min() > -1e-12 * np.abs(V).max()
+
+
 def test_internal_response_is_an_equilibrium_on_the_internal_subspace(disordered):
     """The response x: zero mass- (inertia-) weighted mean, K0 x + F has no internal
     component (it lies in the span of the constraints), and it lowers the energy."""

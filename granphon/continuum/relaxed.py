@@ -15,7 +15,8 @@ homogeneous strain ``eps`` and spin ``Pi`` (both relaxed), the Cauchy stress
 ``sigma_ij = dW/d eps_ij - eps_kij (dW/d Pi_k) / 2`` gives ``M_ijm = L_ijm - eps_kij
 K_km / 2`` and ``C_antisym_ijkl = -eps_mij L_klm / 2`` (zero when ``L = 0``, e.g. HCP,
 FCC).  The classical model, which has no rotation field, uses ``C_classical = C - L
-K^-1 L`` (the spin condensed as well).  D, E, F, N, P, R, S, T stay affine.
+K^-1 L`` (the spin condensed as well).  D, E, F, N, P, R, S, T and ``per_bead`` stay
+affine.
 """
 
 from __future__ import annotations
