@@ -128,6 +128,19 @@ def test_long_wavelength_relaxed_matches_the_lattice_speeds(hcp):
     np.testing.assert_allclose(cont, disc, rtol=1e-8)
 
 
+@pytest.mark.parametrize("cells", [(2, 1, 1), (1, 1, 3), (2, 2, 2)])
+def test_hcp_supercells_give_the_primitive_cells_relaxed_tensors(cells):
+    """A supercell of HCP describes the same medium: its relaxed tensors (C, M and the
+    spin-relaxed Q; folded internal modes do not couple) equal the primitive cell's."""
+    law = gp.LinearContact(KN, KS, KN * A**2 / 10, KS * A**2 / 10)
+    ref = tensors(gp.GranularCrystal(gp.hcp(A, RHO), law), relaxed=True)
+    sup = tensors(gp.GranularCrystal(gp.hcp(A, RHO).repeat(cells), law), relaxed=True)
+    assert sup.spin_relaxed
+    for name in ("C", "M", "Q", "C_antisym"):
+        scale = np.abs(ref.C if name == "C_antisym" else getattr(ref, name)).max()
+        np.testing.assert_allclose(getattr(sup, name), getattr(ref, name), atol=1e-12 * scale)
+
+
 @pytest.mark.parametrize("cells", [(1, 1, 1), (2, 2, 1)])
 def test_bravais_cells_do_not_relax(cells):
     """FCC (one bead, or a 4-bead supercell whose stars are all centrosymmetric): the
