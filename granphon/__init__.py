@@ -17,6 +17,7 @@ from .errors import GranphonError, GranphonWarning, MechanismWarning
 from .packing import make_packing
 from .paper import paper_crystal, paper_glass
 from .spacegroup import symmetry
+from .transmission import transmission
 from .walls import Wall
 
 __version__ = "0.1.0"
@@ -38,4 +39,5 @@ __all__ = [
     "symmetry",
     "paper_glass",
     "paper_crystal",
+    "transmission",
 ]

@@ -39,6 +39,7 @@ if TYPE_CHECKING:
     from .dos import DensityOfStates
     from .dynamics import DynamicalMatrix, Modes
     from .mechanisms import ZeroModeReport
+    from .transfer import ComplexBands
 
 __all__ = ["Contacts", "GranularCrystal", "cross_matrix", "contact_blocks", "find_contacts"]
 
@@ -299,3 +300,13 @@ class GranularCrystal:
         from .velocity import phase_velocity
 
         return phase_velocity(self, direction, wavenumber)
+
+    def complex_k(
+        self, omega: ArrayLike, direction: ArrayLike = (1.0, 0.0, 0.0), k_par: ArrayLike | None = None
+    ) -> ComplexBands:
+        """Complex wavenumbers (rad/m) along ``direction`` at real ``omega`` (rad/s): the
+        complex band structure of the layered packing; see
+        :func:`granphon.transfer.complex_k`."""
+        from .transfer import complex_k
+
+        return complex_k(self, omega, direction, k_par)
