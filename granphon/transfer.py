@@ -141,7 +141,8 @@ class ComplexBands:
         total = np.sum(np.abs(v) ** 2, axis=(1, 2))
         if along is None:
             return total
-        return np.sum(np.abs(np.einsum("wnir,i->wnr", v, along)) ** 2, axis=1) / total
+        with np.errstate(divide="ignore", invalid="ignore"):  # NaN: no such motion at all
+            return np.sum(np.abs(np.einsum("wnir,i->wnr", v, along)) ** 2, axis=1) / total
 
     @property
     def translational(self) -> np.ndarray:
