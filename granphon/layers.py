@@ -164,12 +164,8 @@ def _check_k_par(crystal: GranularCrystal, d: np.ndarray, k_par: ArrayLike | Non
 def _bead_blocks(crystal: GranularCrystal, damping: bool):
     """Per directed contact ``H_ii, H_ij`` and the walls' on-site blocks (n, 6, 6)."""
     c = crystal.contacts
-    if damping:
-        eta = [getattr(c, f"eta_{x}", None) for x in "nsbt"]
-        if eta[0] is None:  # a crystal without dashpots
-            zero = np.zeros((len(c), 6, 6))
-            return zero, zero, np.zeros((crystal.n_beads, 6, 6))
-        H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, *eta)
+    if damping:  # the dashpots' blocks (granphon.damping): same kinematics as the springs
+        H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.eta_n, c.eta_s, c.eta_b, c.eta_t)
         onsite = crystal.damping_onsite
     else:
         H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.k_n, c.k_s, c.g_b, c.g_t)
