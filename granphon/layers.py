@@ -66,6 +66,8 @@ class LayerBlocks:
         ``R``: the contacts of a layer reach layers ``l - R ... l + R``.
     bead : ndarray (s // 6,) int
         Basis bead (index in the crystal's cell) of each bead of a layer.
+    radius : ndarray (s // 6,)
+        Radius of each bead of a layer (m).
     mass : ndarray (s,)
         Diagonal of the mass matrix ``M`` (kg, kg m^2).
     stiffness, damping : ndarray (2R + 1, s, s) complex
@@ -84,6 +86,7 @@ class LayerBlocks:
     planes: int
     reach: int
     bead: np.ndarray
+    radius: np.ndarray
     mass: np.ndarray
     stiffness: np.ndarray
     damping: np.ndarray
@@ -94,6 +97,13 @@ class LayerBlocks:
     def size(self) -> int:
         """Degrees of freedom per layer, ``s``."""
         return len(self.mass)
+
+    @property
+    def lever(self) -> np.ndarray:
+        """(s,): 1 for the translations, the bead radius (m) for the rotations: turns a
+        layer vector into contact-point displacements of comparable size (m)."""
+        one = np.ones(len(self.radius))
+        return np.stack([one, one, one, self.radius, self.radius, self.radius], 1).ravel()
 
     @property
     def damped(self) -> bool:
@@ -254,6 +264,7 @@ def layer_blocks(
         planes=planes,
         reach=reach,
         bead=np.tile(np.arange(n), planes),
+        radius=np.tile(crystal.diameter / 2, planes),
         mass=np.tile(crystal.mass_vector, planes),
         stiffness=K,
         damping=C,

@@ -27,8 +27,8 @@ alike).  The layers obey the block-tridiagonal system
 ``"semi-infinite"``
     The textbook transmission coefficient: the sample between two semi-infinite lossless
     copies of the crystal; a Bloch wave of the left lead, the excitation's projection on
-    its forward propagating waves, falls on the sample, ``T`` = transmitted / incident
-    power.  ``T = 1`` in the pass bands of a lossless sample (no interface), and the
+    its forward propagating waves (least squares, rotations weighted by the bead
+    radius), falls on the sample, ``T`` = transmitted / incident power.  ``T = 1`` in the pass bands of a lossless sample (no interface), and the
     losses of a damped sample show as ``exp(-2 Im k N h)``; ``T = 0`` where the
     excitation overlaps no propagating wave (less than 1e-6 of its norm).
 
@@ -181,14 +181,16 @@ def _check_choice(name: str, value: object, choices: tuple[str, ...]) -> str:
     return value
 
 
-def _incident(lead, e_phys: np.ndarray, root_mass: np.ndarray):
+def _incident(lead, e_phys: np.ndarray, root_mass: np.ndarray, metric: np.ndarray):
     """Incident wave (2, n_omega, s) at layers 0 and 1: the least-squares fit of ``e``
-    (physical) by the forward propagating waves; zero where it overlaps none."""
-    U = lead.forward_vectors / root_mass[None, :, None]  # physical amplitudes
+    (physical) by the forward propagating waves, rotations weighted by the bead radius
+    (``metric``: 1 for u, r for w); zero where it overlaps none."""
+    U = lead.forward_vectors / root_mass[None, :, None] * metric[None, :, None]
     U = np.where(lead.propagating[:, None, :], U, 0)
-    a = np.einsum("wrs,s->wr", np.linalg.pinv(U), e_phys)
+    target = metric * e_phys
+    a = np.einsum("wrs,s->wr", np.linalg.pinv(U), target)
     fit = np.einsum("wsr,wr->ws", U, a)
-    ok = np.linalg.norm(fit, axis=1) >= _NO_OVERLAP * np.linalg.norm(e_phys)
+    ok = np.linalg.norm(fit, axis=1) >= _NO_OVERLAP * np.linalg.norm(target)
     a = np.where(ok[:, None], a, 0)
     U0 = lead.forward_vectors
     q0 = np.einsum("wsr,wr->ws", U0, a)
@@ -226,7 +228,7 @@ def stack_system(
         last = last + sigma_right
     if leads == "semi-infinite":
         first = first + sigma_left
-        incident = _incident(lead, e, root)
+        incident = _incident(lead, e, root, layers.lever)
         inc0, inc1 = incident  # P_{-1} (q0_in - F_L q1_in) = P_{-1} q0_in - Sigma_L q1_in
         rhs = -(np.einsum("wab,wb->wa", lossless[:, 0], inc0) - _apply(sigma_left, inc1))
     else:

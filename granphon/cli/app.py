@@ -21,7 +21,7 @@ from ..errors import GranphonError
 __all__ = ["SUBCOMMANDS", "HelpFormatter", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``granphon --help`` lists them.
-SUBCOMMANDS = ["bands", "long_wavelength", "simulate", "dos", "mode", "figures"]
+SUBCOMMANDS = ["bands", "long_wavelength", "simulate", "dos", "mode", "transmission", "figures"]
 
 
 def _commands() -> Iterator[type]:
