@@ -10,6 +10,8 @@
 * :mod:`granphon.figures.boundaries` -- beyond the paper, bounded packings
   (docs/boundaries.md): ``boundaries_monolayer_bands.png``,
   ``boundaries_substrate_resonances.png``, ``boundaries_fcc001_slab.png``;
+* :mod:`granphon.figures.transmission` -- beyond the paper, finite samples
+  (docs/losses.md): ``transmission_complex_bands.png``, ``transmission_spectra.png``;
 * :mod:`granphon.figures.summary` -- ``summary.md``: cut-off frequencies and
   long-wavelength coefficients, the paper's printed value, granphon's value, status;
 * :func:`make_all` (:mod:`granphon.figures.make`) -- all of them.

@@ -17,6 +17,7 @@ from .paper import (
     simulation_figures,
 )
 from .summary import SUMMARY, summary_table
+from .transmission import TRANSMISSION_FIGURES, transmission_figures
 
 __all__ = ["make_all"]
 
@@ -49,12 +50,14 @@ def make_all(
 
     sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
     names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + LOSS_FIGURES + sims
+    names += TRANSMISSION_FIGURES
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
         lambda: make_figures(outdir, force=force, progress=False),
         lambda: boundary_figures(outdir, force=force),
         lambda: loss_figures(outdir, force=force),
+        lambda: transmission_figures(outdir, force=force),
     ]
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))

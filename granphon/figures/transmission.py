@@ -35,10 +35,12 @@ _EXCITATIONS = {
 }
 
 
-def transmission_figures(outdir: str | os.PathLike, force: bool = False) -> list[str]:
-    """Write :data:`TRANSMISSION_FIGURES` into ``outdir`` (an existing directory);
-    ``force`` is accepted and ignored (files are overwritten, names checked first).
-    Returns the written paths."""
+def transmission_figures(
+    outdir: str | os.PathLike, force: bool = False, points: int = 800
+) -> list[str]:
+    """Write :data:`TRANSMISSION_FIGURES` into ``outdir`` (an existing directory) with
+    ``points`` frequencies; ``force`` is accepted and ignored (files are overwritten,
+    names checked first).  Returns the written paths."""
     import matplotlib.pyplot as plt
 
     from ..analytic import DiscreteFCC
@@ -51,7 +53,7 @@ def transmission_figures(outdir: str | os.PathLike, force: bool = False) -> list
     )
     crystal = paper_crystal()
     ref = DiscreteFCC.from_crystal(crystal).cutoffs()["L"]
-    omega = np.linspace(0.002, 2.0, 1500) * ref
+    omega = np.linspace(0.002, 2.0, points) * ref
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.8), sharey=True)
     plot_complex_bands(crystal.complex_k(omega), axes, omega_ref=ref, max_decay=1.0)
     axes[1].set_ylabel("")
@@ -60,7 +62,7 @@ def transmission_figures(outdir: str | os.PathLike, force: bool = False) -> list
         fontsize="medium",
     )
     paths = [save_figure(fig, bands_path)]
-    omega = np.linspace(0.002, 2.0, 2000) * ref
+    omega = np.linspace(0.002, 2.0, points) * ref
     fig, axes = plt.subplots(3, 1, figsize=(7.0, 9.6), sharex=True)
     for ax, (exc, title) in zip(axes, _EXCITATIONS.items(), strict=True):
         results = [
