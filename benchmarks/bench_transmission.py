@@ -52,8 +52,8 @@ def main() -> None:
     omega = np.linspace(0.01, 2.5, args.frequencies) * w_L
     print(
         f"FCC along x, {args.layers} layers x {args.frequencies} frequencies, best of "
-        f"{args.repeat} (baseline: spsolve of the assembled sparse stack per frequency on {args.subset}, "
-        "extrapolated; assembly not timed)"
+        f"{args.repeat} (baseline: spsolve of the assembled sparse stack per frequency on "
+        f"{args.subset}, extrapolated; assembly not timed)"
     )
     layers = layer_blocks(crystal, (1, 0, 0), nearest=True)
     e = layers.polarisation("L")

@@ -327,7 +327,10 @@ class GranularCrystal:
         return phase_velocity(self, direction, wavenumber)
 
     def complex_k(
-        self, omega: ArrayLike, direction: ArrayLike = (1.0, 0.0, 0.0), k_par: ArrayLike | None = None
+        self,
+        omega: ArrayLike,
+        direction: ArrayLike = (1.0, 0.0, 0.0),
+        k_par: ArrayLike | None = None,
     ) -> ComplexBands:
         """Complex wavenumbers (rad/m) along ``direction`` at real ``omega`` (rad/s): the
         complex band structure of the layered packing; see

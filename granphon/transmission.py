@@ -28,9 +28,11 @@ alike).  The layers obey the block-tridiagonal system
     The textbook transmission coefficient: the sample between two semi-infinite lossless
     copies of the crystal; a Bloch wave of the left lead, the excitation's projection on
     its forward propagating waves (least squares, rotations weighted by the bead
-    radius), falls on the sample, ``T`` = transmitted / incident power.  ``T = 1`` in the pass bands of a lossless sample (no interface), and the
-    losses of a damped sample show as ``exp(-2 Im k N h)``; ``T = 0`` where the
-    excitation overlaps no propagating wave (less than 1e-6 of its norm).
+    radius), falls on the sample, ``T`` = transmitted / incident power.  ``T = 1`` in
+    the pass bands of a lossless sample (no interface); the losses of a damped sample
+    show as ``exp(-2 Im k h (N - 1))`` (the contacts with the leads are lossless);
+    ``T = 0`` where the excitation overlaps no propagating wave (less than 1e-6 of its
+    norm).
 
 For the rigid drives ``T = |e^H q_N|^2 / |e^H q_0|^2``: the far face's motion along the
 drive's, squared; in a band gap it decays as ``exp(-2 Im k h N)`` with ``Im k`` of the
@@ -305,7 +307,9 @@ def _powers(system: StackSystem, q: np.ndarray, omega: np.ndarray):
         p_inc = flux(inc0, system.lead_coupling, inc1)
         ref1 = q[0] - inc1
         p_in = p_inc + flux(_apply(system.left_transfer, ref1), system.lead_coupling, ref1)
-    p_out = np.zeros(len(w)) if system.sigma_right is None else flux(q[-1], system.sigma_right, q[-1])
+    p_out = (
+        np.zeros(len(w)) if system.sigma_right is None else flux(q[-1], system.sigma_right, q[-1])
+    )
     diag = sum(
         np.einsum("wa,ab,wb->w", q[n].conj(), _layer_damping(system, n), q[n]).real
         for n in range(system.n_layers)

@@ -72,9 +72,7 @@ def test_one_layer(fcc, w_L):
     # at 45 degrees to x: k = 4 (k_n cos^2 + k_s sin^2) = 2 (k_n + k_s)
     k_eff = 2 * (KN + KS)
     m = fcc.mass[0]
-    np.testing.assert_allclose(
-        a.transmission, (k_eff / (k_eff - m * w**2)) ** 2, rtol=1e-10
-    )
+    np.testing.assert_allclose(a.transmission, (k_eff / (k_eff - m * w**2)) ** 2, rtol=1e-10)
 
 
 def test_lead_self_energy_solves_its_dyson_equation(fcc, w_L):
@@ -128,13 +126,17 @@ def test_gap_decay_equals_complex_k(fcc, w_L, leads):
     cases = {"L": 1.05 * w_L, "R": 1.05 * np.max(w_R)}
     for excitation, w in cases.items():
         cb = fcc.complex_k(w)
-        weight = cb.longitudinal * cb.translational if excitation == "L" else cb.axial * (
-            1 - cb.translational
+        weight = (
+            cb.longitudinal * cb.translational
+            if excitation == "L"
+            else cb.axial * (1 - cb.translational)
         )
         mine = (weight > 0.99) & cb.forward
         assert np.any(mine) and not np.any(mine & cb.propagating)
         decay = cb.decay_per_layer[mine].min()
-        T = [gp.transmission(fcc, (1, 0, 0), N, w, excitation, leads).transmission[0] for N in
-             (10, 14)]
+        T = [
+            gp.transmission(fcc, (1, 0, 0), N, w, excitation, leads).transmission[0]
+            for N in (10, 14)
+        ]
         slope = np.log(T[1] / T[0]) / 4
         np.testing.assert_allclose(slope, -2 * decay, rtol=1e-5)

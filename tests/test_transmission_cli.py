@@ -8,8 +8,22 @@ from granphon.cli import main
 
 def test_transmission_command_writes_figure_and_data(tmp_path, capsys):
     out, data = tmp_path / "t.png", tmp_path / "t.npz"
-    args = ["transmission", "fcc", "--layers", "4", "8", "--points", "60", "--excitation", "L",
-            "R", "--out", str(out), "--data", str(data)]
+    args = [
+        "transmission",
+        "fcc",
+        "--layers",
+        "4",
+        "8",
+        "--points",
+        "60",
+        "--excitation",
+        "L",
+        "R",
+        "--out",
+        str(out),
+        "--data",
+        str(data),
+    ]
     assert main(args) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     saved = np.load(data)
@@ -21,8 +35,24 @@ def test_transmission_command_writes_figure_and_data(tmp_path, capsys):
 
 def test_transmission_command_options(tmp_path):
     out = tmp_path / "t.png"
-    args = ["transmission", "sc", "--layers", "3", "--points", "30", "--leads", "rigid-free",
-            "--fmin", "1000", "--fmax", "90000", "--excitation", "T", "--out", str(out)]
+    args = [
+        "transmission",
+        "sc",
+        "--layers",
+        "3",
+        "--points",
+        "30",
+        "--leads",
+        "rigid-free",
+        "--fmin",
+        "1000",
+        "--fmax",
+        "90000",
+        "--excitation",
+        "T",
+        "--out",
+        str(out),
+    ]
     assert main(args) == 0 and out.exists()
 
 

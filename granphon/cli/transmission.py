@@ -16,8 +16,11 @@ from .options import finite, nonnegative, positive
 
 __all__ = ["Command"]
 
-_EXCITATIONS = {"L": "translation along the direction", "T": "transverse translation",
-                "R": "rotation about the direction"}
+_EXCITATIONS = {
+    "L": "translation along the direction",
+    "T": "transverse translation",
+    "R": "rotation about the direction",
+}
 
 
 class Command:
@@ -40,9 +43,7 @@ class Command:
 
         add_crystal_arguments(parser)
         s = parser.add_argument_group("sample")
-        s.add_argument(
-            "--layers", type=int, nargs="+", default=[20], help="number(s) of layers N"
-        )
+        s.add_argument("--layers", type=int, nargs="+", default=[20], help="number(s) of layers N")
         s.add_argument(
             "--excitation",
             nargs="+",
@@ -50,8 +51,12 @@ class Command:
             choices=list(_EXCITATIONS),
             help="drive(s): " + ", ".join(f"{k} {v}" for k, v in _EXCITATIONS.items()),
         )
-        s.add_argument("--leads", default="rigid-absorbing", choices=list(LEADS),
-                       help="boundary conditions of the two faces (see the description)")
+        s.add_argument(
+            "--leads",
+            default="rigid-absorbing",
+            choices=list(LEADS),
+            help="boundary conditions of the two faces (see the description)",
+        )
         s.add_argument(
             "--direction",
             type=finite(),
@@ -60,15 +65,19 @@ class Command:
             metavar=("X", "Y", "Z"),
             help="stacking direction (Cartesian), normal to lattice planes",
         )
-        s.add_argument("--fmin", type=nonnegative("Hz"), default=0.0,
-                       help="lowest frequency (Hz); 0 starts just above zero")
-        s.add_argument("--fmax", type=positive("Hz"), default=None,
-                       help="highest frequency (Hz)")
+        s.add_argument(
+            "--fmin",
+            type=nonnegative("Hz"),
+            default=0.0,
+            help="lowest frequency (Hz); 0 starts just above zero",
+        )
+        s.add_argument("--fmax", type=positive("Hz"), default=None, help="highest frequency (Hz)")
         s.add_argument("--points", type=int, default=1500, help="number of frequencies")
         o = parser.add_argument_group("output")
         add_unit_argument(o, "kHz")
         add_output_arguments(
-            o, "transmission.png",
+            o,
+            "transmission.png",
             "also write the spectra as .npz (omega in rad/s, T per excitation and N)",
         )
 
@@ -102,20 +111,31 @@ class Command:
         except GranphonError:
             omega_ref = None
         unit = args.unit if args.unit != "normalized" or omega_ref else "kHz"
-        fig, axes = plt.subplots(len(args.excitation), 1, figsize=(7, 3.2 * len(args.excitation)),
-                                 sharex=True, squeeze=False)
+        fig, axes = plt.subplots(
+            len(args.excitation),
+            1,
+            figsize=(7, 3.2 * len(args.excitation)),
+            sharex=True,
+            squeeze=False,
+        )
         data = {"omega": omega}
         for ax, exc in zip(axes[:, 0], args.excitation, strict=True):
             res = [transmission(crystal, d, n, omega, exc, args.leads) for n in layers]
             for r in res:
                 data[f"T_{exc}_{r.n_layers}"] = r.transmission
-            plot_transmission(res, ax, unit=unit, omega_ref=omega_ref,
-                              title=f"{exc} drive ({_EXCITATIONS[exc]}), {args.leads}",
-                              legend=ax is axes[0, 0])
+            plot_transmission(
+                res,
+                ax,
+                unit=unit,
+                omega_ref=omega_ref,
+                title=f"{exc} drive ({_EXCITATIONS[exc]}), {args.leads}",
+                legend=ax is axes[0, 0],
+            )
             if ax is not axes[-1, 0]:
                 ax.set_xlabel("")
-        fig.suptitle(f"{args.lattice}: " + contact_summary(crystal, ("g_b", "g_t")),
-                     fontsize="small")
+        fig.suptitle(
+            f"{args.lattice}: " + contact_summary(crystal, ("g_b", "g_t")), fontsize="small"
+        )
         fig.tight_layout()
         save_figure(fig, args.out)
         if args.data:

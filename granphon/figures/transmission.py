@@ -73,8 +73,7 @@ def transmission_figures(
         if ax is not axes[-1]:
             ax.set_xlabel("")
     fig.suptitle(
-        "Transmission through N layers of FCC along x: rigid plate drive, matched "
-        "absorbing end",
+        "Transmission through N layers of FCC along x: rigid plate drive, matched absorbing end",
         fontsize="medium",
     )
     fig.tight_layout()

@@ -68,8 +68,9 @@ def plot_complex_bands(
         ev = mine & ~prop & (kh.imag < max_decay)
         for where, marker in ((centre, "."), (edge, "x"), (~centre & ~edge, "+")):
             s = ev & where
-            right.plot(kh.imag[s], F[s], marker, ms=1.5 if marker == "." else 2, mew=0.6,
-                       color=colour)
+            right.plot(
+                kh.imag[s], F[s], marker, ms=1.5 if marker == "." else 2, mew=0.6, color=colour
+            )
     for marker, text in ((".", "Re k = 0"), ("x", "Re k h = pi"), ("+", "0 < |Re k| h < pi")):
         right.plot([], [], marker, color="0.3", label=f"evanescent, {text}")
     left.set_xlim(0, 1)
@@ -102,8 +103,9 @@ def plot_transmission(
     ylabel = ""
     for t, c in zip(results, colours, strict=True):
         x, ylabel = frequency_axis(t.omega, unit, omega_ref)
-        ax.semilogy(x, np.clip(t.transmission, floor, None), color=c, lw=1.1,
-                    label=f"N = {t.n_layers}")
+        ax.semilogy(
+            x, np.clip(t.transmission, floor, None), color=c, lw=1.1, label=f"N = {t.n_layers}"
+        )
     ax.set_xlabel(ylabel)
     ax.set_ylabel(r"transmission $T$")
     ax.set_ylim(floor, None)
