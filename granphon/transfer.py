@@ -210,9 +210,13 @@ def _null_dimension(layers: LayerBlocks) -> int:
     return int(np.sum(sv < 1e-10 * sv[0]))
 
 
-def bloch_velocity(P, lam, v, omega, scale, h):
-    """``d omega/dk = Re(v^H dP/dk v) / (2 omega)`` of unit ``v`` (Hellmann-Feynman on
-    the Hermitian ``D(k) = scale sum_m P_m e^{i m k h}`` at real ``k``)."""
+def bloch_velocity(
+    P: np.ndarray, lam: np.ndarray, v: np.ndarray, omega: np.ndarray, scale: float, h: float
+) -> np.ndarray:
+    """Group velocity (m/s) ``d omega/dk = Re(v^H dP/dk v) / (2 omega)`` of unit ``v``
+    (n_omega, s, roots) at multipliers ``lam`` (n_omega, roots) (Hellmann-Feynman on the
+    Hermitian ``D(k) = scale sum_m P_m e^{i m k h}`` at real ``k``; ``omega`` rad/s,
+    ``scale`` (rad/s)^2, ``h`` m)."""
     R = (P.shape[1] - 1) // 2
     m = np.arange(-R, R + 1)
     weight = 1j * m * h * lam[..., None] ** m  # (w, roots, 2R + 1)
