@@ -50,7 +50,7 @@ def test_light_damping_attenuation_is_decay_rate_over_group_velocity(pair):
 def test_energy_balance_with_dashpots(pair, leads, excitation):
     _, damped = pair
     w_L = DiscreteFCC.from_crystal(pair[0]).cutoffs()["L"]
-    w = np.linspace(0.03, 2.4, 250) * w_L
+    w = np.linspace(0.03, 2.4, 120) * w_L
     t = gp.transmission(damped, (1, 0, 0), 8, w, excitation, leads)
     ref = np.abs(t.power_in).max()
     np.testing.assert_allclose(

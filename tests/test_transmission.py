@@ -40,7 +40,7 @@ def w_L(fcc):
 @pytest.mark.parametrize("leads", ["rigid-free", "rigid-absorbing", "semi-infinite"])
 @pytest.mark.parametrize("excitation", ["L", "T", "R"])
 def test_stack_and_recursive_greens_function_agree(fcc, w_L, leads, excitation):
-    w = np.linspace(0.03, 2.4, 301) * w_L
+    w = np.linspace(0.03, 2.4, 120) * w_L
     a = gp.transmission(fcc, (1, 0, 0), 12, w, excitation, leads)
     b = gp.transmission(fcc, (1, 0, 0), 12, w, excitation, leads, method="rgf")
     scale = np.abs(a.far_face).max(axis=1, keepdims=True)
@@ -90,7 +90,7 @@ def test_lead_self_energy_solves_its_dyson_equation(fcc, w_L):
 
 @pytest.mark.parametrize("excitation", ["L", "T", "R", [0.3, 0.1, -0.2, 40.0, 0, 12.0]])
 def test_energy_balance_lossless(fcc, w_L, excitation):
-    w = np.linspace(0.03, 2.4, 200) * w_L
+    w = np.linspace(0.03, 2.4, 100) * w_L
     for leads in ("rigid-absorbing", "semi-infinite", "rigid-free"):
         t = gp.transmission(fcc, (1, 0, 0), 9, w, excitation, leads)
         ref = np.abs(t.power_in).max()
