@@ -56,6 +56,34 @@ def test_transmission_command_options(tmp_path):
     assert main(args) == 0 and out.exists()
 
 
+def test_transmission_command_with_dashpots(tmp_path):
+    out, data = tmp_path / "t.png", tmp_path / "t.npz"
+    args = [
+        "transmission",
+        "--layers",
+        "6",
+        "--points",
+        "40",
+        "--excitation",
+        "L",
+        "--eta-n",
+        "0.05",
+        "--eta-s",
+        "0.05",
+        "--out",
+        str(out),
+        "--data",
+        str(data),
+    ]
+    assert main(args) == 0
+    saved = np.load(data)
+    lossless = gp.transmission(gp.paper_crystal(), (1, 0, 0), 6, saved["omega"], "L")
+    band = saved["omega"] < 0.95 * 2 * np.pi * 95.1e3  # the L pass band: the dashpots absorb
+    assert np.all(saved["T_L_6"][band] < lossless.transmission[band])
+    assert np.any(saved["T_L_6"][band] < 0.99)
+    assert main(["transmission", "--eta-n", "-1", "--out", str(out)]) == 2
+
+
 def test_transmission_command_refuses_bad_values(tmp_path, capsys):
     out = str(tmp_path / "t.png")
     assert main(["transmission", "--layers", "0", "--out", out]) == 2

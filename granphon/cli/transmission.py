@@ -12,6 +12,7 @@ from .common import (
     contact_summary,
     crystal_from_args,
 )
+from .damping import add_damping_arguments
 from .options import finite, nonnegative, positive
 
 __all__ = ["Command"]
@@ -42,6 +43,7 @@ class Command:
         from granphon.transmission import LEADS
 
         add_crystal_arguments(parser)
+        add_damping_arguments(parser)  # dashpots of the sample (the leads stay lossless)
         s = parser.add_argument_group("sample")
         s.add_argument("--layers", type=int, nargs="+", default=[20], help="number(s) of layers N")
         s.add_argument(
@@ -133,9 +135,14 @@ class Command:
             )
             if ax is not axes[-1, 0]:
                 ax.set_xlabel("")
-        fig.suptitle(
-            f"{args.lattice}: " + contact_summary(crystal, ("g_b", "g_t")), fontsize="small"
-        )
+        title = f"{args.lattice}: " + contact_summary(crystal, ("g_b", "g_t"))
+        if crystal.damped:
+            c = crystal.contacts
+            title += (
+                rf", dashpots $\eta_n$ = {c.eta_n.max():.3g} N s/m, "
+                rf"$\eta_s$ = {c.eta_s.max():.3g} N s/m"
+            )
+        fig.suptitle(title, fontsize="small")
         fig.tight_layout()
         save_figure(fig, args.out)
         if args.data:
