@@ -5,8 +5,9 @@ same run on a subset of the frequencies and extrapolated.
     python benchmarks/bench_transmission.py [--layers 40] [--frequencies 2000] [--subset 100]
 
 Goal: under 10 s for every lead model on 2 cores.  granphon solves the block-tridiagonal
-stack by block elimination vectorised over omega (granphon.transmission.solve_stack);
-the leads' Bloch waves come from one batched QZ of the 12 x 12 pencils.
+stack by block elimination vectorised over omega (granphon.transmission.solve_stack),
+timed alone against spsolve of the same system; the whole ``transmission()`` call adds
+the layer blocks and the leads' Bloch waves (one batched QZ of the 12 x 12 pencils).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from timing import best_of
 import granphon as gp
 from granphon.analytic import DiscreteFCC
 from granphon.layers import layer_blocks
-from granphon.transmission import LEADS, stack_system
+from granphon.transmission import LEADS, solve_stack, stack_system
 
 
 def _spsolve_all(matrices, rhs) -> None:
@@ -64,10 +65,12 @@ def main() -> None:
             args.repeat,
         )
         system = stack_system(layers, omega, args.layers, leads, e)
+        t_solve = best_of(lambda system=system: solve_stack(system), args.repeat)
         t_s = _baseline(system, sub) * args.frequencies / args.subset
         print(
-            f"  {leads:16s} granphon {t_g:7.3f} s   spsolve {t_s:7.3f} s   "
-            f"(speed-up {t_s / t_g:5.1f}x; goal < 10 s: {'met' if t_g < 10 else 'MISSED'})"
+            f"  {leads:16s} transmission() {t_g:6.3f} s (goal < 10 s: "
+            f"{'met' if t_g < 10 else 'MISSED'}); its stack solve {t_solve:6.3f} s against "
+            f"spsolve {t_s:6.3f} s ({t_s / t_solve:5.1f}x faster)"
         )
 
 

@@ -256,21 +256,19 @@ def _apply(A: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.einsum("wab,wb->wa", A, x)
 
 
-def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.linalg.solve(A, b[..., None])[..., 0]
-
-
 def solve_stack(system: StackSystem) -> np.ndarray:
-    """Block Thomas elimination, vectorised over omega: ``q~`` (N, n_omega, s)."""
+    """Block Thomas elimination, vectorised over omega: ``q~`` (N, n_omega, s).  The
+    pivots ``A_l - Z_{-1} A'_{l-1}^-1 Z_1`` are inverted once each (blocks of ``s``)."""
     N, U, L = system.n_layers, system.upper, system.lower
-    pivots, rhs = [system.diagonal(1)], [system.rhs]
+    inverse = [np.linalg.inv(system.diagonal(1))]
+    rhs = [system.rhs]
     for n in range(2, N + 1):
-        X = np.swapaxes(np.linalg.solve(np.swapaxes(pivots[-1], 1, 2), np.swapaxes(L, 1, 2)), 1, 2)
-        pivots.append(system.diagonal(n) - X @ U)
-        rhs.append(-np.einsum("wab,wb->wa", X, rhs[-1]))
-    q = [_solve(pivots[-1], rhs[-1])]
+        X = L @ inverse[-1]
+        inverse.append(np.linalg.inv(system.diagonal(n) - X @ U))
+        rhs.append(-_apply(X, rhs[-1]))
+    q = [_apply(inverse[-1], rhs[-1])]
     for n in range(N - 2, -1, -1):
-        q.append(_solve(pivots[n], rhs[n] - np.einsum("wab,wb->wa", U, q[-1])))
+        q.append(_apply(inverse[n], rhs[n] - _apply(U, q[-1])))
     return np.stack(q[::-1])
 
 
