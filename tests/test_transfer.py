@@ -64,6 +64,8 @@ def test_real_roots_oblique_incidence_and_other_directions(fcc, hcp_crystal):
     # (rolling and twisting springs make it full rank)
     singular = 0 if fcc.contacts.g_b[0] > 0 else 3
     assert cb.layers.reach == 2 and cb.k.shape[1] == 4 * 6 - 2 * singular
+    slab = gp.GranularCrystal(gp.build.slab(gp.fcc(A, RHO), (0, 0, 1), 4), fcc.contact)
+    _check_real_roots(slab, (1, 0, 0), _omega_grid(fcc, 8))  # in the plane of a slab
     cb = _check_real_roots(hcp_crystal, (0, 0, 1), _omega_grid(hcp_crystal, 15))
     # a primitive plane holds the A and B sub-layers (12 DOF); only B touches the next
     # plane's A: rank 6 of 12, as for a chain of 6-DOF sub-layers: 2 x 6 roots

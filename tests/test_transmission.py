@@ -140,3 +140,21 @@ def test_gap_decay_equals_complex_k(fcc, w_L, leads):
         ]
         slope = np.log(T[1] / T[0]) / 4
         np.testing.assert_allclose(slope, -2 * decay, rtol=1e-5)
+
+
+@pytest.mark.parametrize(
+    "direction, k_par, planes", [((0, 1, 0), None, 2), ((1, 0, 0), (0, 300.0, 100.0), 1)]
+)
+def test_grouped_planes_and_oblique_incidence(fcc, w_L, direction, k_par, planes):
+    """Along y the neighbour two planes away makes a layer of two planes; at oblique
+    incidence the blocks carry in-plane phases: flux is still conserved."""
+    w = np.linspace(0.05, 2.4, 60) * w_L
+    for leads in ("semi-infinite", "rigid-absorbing"):
+        a = gp.transmission(fcc, direction, 6, w, "T", leads, k_par=k_par)
+        b = gp.transmission(fcc, direction, 6, w, "T", leads, k_par=k_par, method="rgf")
+        assert a.layers.planes == planes
+        ref = np.abs(a.power_in).max()
+        np.testing.assert_allclose(a.power_in, a.power_out, rtol=0, atol=1e-8 * ref)
+        big = a.transmission > 1e-20
+        np.testing.assert_allclose(b.transmission[big], a.transmission[big], rtol=1e-8)
+    assert np.all(a.transmission[:, None] >= 0)
