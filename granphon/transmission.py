@@ -319,9 +319,9 @@ def _powers(system: StackSystem, q: np.ndarray, omega: np.ndarray):
 
 def transmission(
     crystal: GranularCrystal,
-    direction: ArrayLike = (1.0, 0.0, 0.0),
-    n_layers: int = 10,
-    omega: ArrayLike = 1.0,
+    direction: ArrayLike,
+    n_layers: int,
+    omega: ArrayLike,
     excitation: str | ArrayLike = "L",
     leads: str = "rigid-absorbing",
     k_par: ArrayLike | None = None,
@@ -342,7 +342,8 @@ def transmission(
     excitation : {"L", "T", "R"} or array
         Drive polarisation: translation along ``direction`` (L), along the first
         in-plane direction (T), rotation about ``direction`` (R), or a 6-vector per bead
-        (m, rad) or a vector of a layer's degrees of freedom.
+        (m, rad) or a vector of a layer's degrees of freedom; normalised to unit norm
+        over the layer's degrees of freedom.
     leads : {"rigid-absorbing", "rigid-free", "semi-infinite"}
         Boundary conditions (module docstring).
     k_par : array (3,), optional
