@@ -27,7 +27,7 @@ import numpy as np
 from .layers import LayerBlocks
 from .transfer import PROPAGATING_TOLERANCE, bloch_velocity, forward_half, pencil_roots
 
-__all__ = ["LeadModes", "lead_modes"]
+__all__ = ["LeadModes", "lead_modes", "EDGE_CONDITION", "EDGE_DAMPING"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,11 +70,17 @@ class LeadModes:
         return U * self.forward_multiplier[:, None, :] @ np.linalg.inv(U)
 
 
-def lead_modes(layers: LayerBlocks, P: np.ndarray, omega: np.ndarray, scale: float) -> LeadModes:
-    """The lead's waves and self-energies from the normalised lossless blocks ``P``
-    (n_omega, 3, s, s) of :func:`granphon.transfer.scaled_polynomial` at ``omega``
-    (rad/s), ``scale`` in (rad/s)^2."""
-    s = layers.size
+#: Condition number of the Bloch-wave matrix beyond which two waves are taken to
+#: coalesce (a band edge, zero group velocity) and the lead is evaluated at
+#: ``omega (1 + i EDGE_DAMPING)`` instead: the causal limit from above.
+EDGE_CONDITION = 1e7
+EDGE_DAMPING = 1e-9
+
+
+def _split(P: np.ndarray, omega: np.ndarray, scale: float, spacing: float):
+    """Forward and backward waves: ``lambda``, vectors, ``1/lambda``, vectors, and which
+    forward waves propagate."""
+    s = P.shape[-1]
     alpha, beta, z = pencil_roots(P)
     with np.errstate(divide="ignore", invalid="ignore"):
         log_size = np.log(np.abs(alpha)) - np.log(np.abs(beta))  # ln |lambda|
@@ -82,16 +88,35 @@ def lead_modes(layers: LayerBlocks, P: np.ndarray, omega: np.ndarray, scale: flo
     prop = np.abs(decay) < PROPAGATING_TOLERANCE
     lam = np.where(prop, alpha / np.where(beta == 0, 1, beta), 1.0)
     head = z[:, :s] / np.linalg.norm(z[:, :s], axis=1, keepdims=True).clip(1e-300)
-    vg = bloch_velocity(P, lam, head, omega, scale, layers.spacing)
+    vg = bloch_velocity(P, lam, head, omega, scale, spacing)
     fwd = forward_half(decay, np.where(prop, vg, 0.0))
     order = np.argsort(~fwd, axis=1, kind="stable")  # forward first
     f, b = order[:, :s], order[:, s:]
     take = lambda a, i: np.take_along_axis(a, i, 1)  # noqa: E731
-    a_f, b_f, a_b, b_b = take(alpha, f), take(beta, f), take(alpha, b), take(beta, b)
     U_f = np.take_along_axis(z[:, :s], f[:, None, :], 2)  # first block: fine for |lambda| <= 1
     U_b = np.take_along_axis(z[:, -s:], b[:, None, :], 2)  # last block: fine for |lambda| >= 1
-    lam_f = a_f / b_f
-    inv_b = b_b / a_b
+    lam_f = take(alpha, f) / take(beta, f)
+    inv_b = take(beta, b) / take(alpha, b)
+    return [lam_f, U_f, inv_b, U_b, take(prop, f)]
+
+
+def lead_modes(layers: LayerBlocks, P: np.ndarray, omega: np.ndarray, scale: float) -> LeadModes:
+    """The lead's waves and self-energies from the normalised lossless blocks ``P``
+    (n_omega, 3, s, s) of :func:`granphon.transfer.scaled_polynomial` at ``omega``
+    (rad/s), ``scale`` in (rad/s)^2.  Where two waves coalesce (a band edge), the lead is
+    evaluated at ``omega (1 + i EDGE_DAMPING)`` (:data:`EDGE_CONDITION`)."""
+    parts = _split(P, omega, scale, layers.spacing)
+    cond = np.maximum(np.linalg.cond(parts[1]), np.linalg.cond(parts[3]))
+    edge = ~(cond < EDGE_CONDITION)
+    if np.any(edge):
+        shifted = P[edge].copy()
+        w = omega[edge]
+        extra = w**2 * ((1 + 1j * EDGE_DAMPING) ** 2 - 1) / scale  # mass-scaled omega^2 M
+        shifted[:, 1] -= extra[:, None, None] * np.eye(P.shape[-1])
+        again = _split(shifted, w, scale, layers.spacing)
+        for whole, part in zip(parts, again, strict=True):
+            whole[edge] = part
+    lam_f, U_f, inv_b, U_b, prop = parts
     F_R = U_f * lam_f[:, None, :] @ np.linalg.inv(U_f)
     F_L = U_b * inv_b[:, None, :] @ np.linalg.inv(U_b)
     return LeadModes(
@@ -99,7 +124,7 @@ def lead_modes(layers: LayerBlocks, P: np.ndarray, omega: np.ndarray, scale: flo
         forward_vectors=U_f,
         backward_inverse=inv_b,
         backward_vectors=U_b,
-        propagating=take(prop, f),
+        propagating=prop,
         sigma_right=P[:, 2] @ F_R,
         sigma_left=P[:, 0] @ F_L,
         left_transfer=F_L,

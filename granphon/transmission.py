@@ -32,7 +32,7 @@ alike).  The layers obey the block-tridiagonal system
     the pass bands of a lossless sample (no interface); the losses of a damped sample
     show as ``exp(-2 Im k h (N - 1))`` (the contacts with the leads are lossless);
     ``T = 0`` where the excitation overlaps no propagating wave (less than 1e-6 of its
-    norm).
+    norm) and at band edges, where the wave carries no power (zero group velocity).
 
 For the rigid drives ``T = |e^H q_N|^2 / |e^H q_0|^2``: the far face's motion along the
 drive's, squared; in a band gap it decays as ``exp(-2 Im k h N)`` with ``Im k`` of the
@@ -41,7 +41,9 @@ least-decaying evanescent root of :func:`granphon.transfer.complex_k`.
 Two solvers: ``"stack"``, block Gaussian elimination (Thomas) of the whole stack
 vectorised over ``omega``, and ``"rgf"``, the recursive Green's function (right-connected
 Green's functions ``g_l = (A_l - Z_1 g_{l+1} Z_{-1})^-1`` from the far face, then
-``q_{l+1} = -g_{l+1} Z_{-1} q_l`` from the driven one).  Powers in W for a unit
+``q_{l+1} = -g_{l+1} Z_{-1} q_l`` from the driven one), both in
+:mod:`granphon.blocksolve`, which hands the rare frequencies where a partial stack
+resonates (an ill-conditioned pivot) to scipy.sparse's pivoting LU.  Powers in W for a unit
 (1 m or 1 rad) drive: ``power_in`` (through the driven face), ``power_out`` (into the
 right lead), ``power_dissipated = (omega^2/2) q^H C q`` (the sample's dashpots), with
 ``power_in = power_out + power_dissipated``.
@@ -55,6 +57,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .blocksolve import PIVOT_CONDITION, solve_rgf, solve_sparse, solve_stack
 from .errors import GranphonError, check_int
 from .layers import LayerBlocks, layer_blocks
 from .leads import lead_modes
@@ -63,7 +66,18 @@ from .transfer import check_frequencies, scaled_polynomial
 if TYPE_CHECKING:
     from .crystal import GranularCrystal
 
-__all__ = ["LEADS", "METHODS", "Transmission", "StackSystem", "stack_system", "transmission"]
+__all__ = [
+    "LEADS",
+    "METHODS",
+    "PIVOT_CONDITION",
+    "Transmission",
+    "StackSystem",
+    "stack_system",
+    "solve_stack",
+    "solve_rgf",
+    "solve_sparse",
+    "transmission",
+]
 
 #: The lead models (module docstring).
 LEADS = ("semi-infinite", "rigid-free", "rigid-absorbing")
@@ -71,6 +85,7 @@ LEADS = ("semi-infinite", "rigid-free", "rigid-absorbing")
 METHODS = ("stack", "rgf")
 
 _NO_OVERLAP = 1e-6
+_NO_FLUX = 1e-6  # incident power below this fraction of (omega/2) |q_in|^2 scale: none
 
 
 @dataclass(frozen=True, eq=False)
@@ -256,36 +271,6 @@ def _apply(A: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.einsum("wab,wb->wa", A, x)
 
 
-def solve_stack(system: StackSystem) -> np.ndarray:
-    """Block Thomas elimination, vectorised over omega: ``q~`` (N, n_omega, s).  The
-    pivots ``A_l - Z_{-1} A'_{l-1}^-1 Z_1`` are inverted once each (blocks of ``s``)."""
-    N, U, L = system.n_layers, system.upper, system.lower
-    inverse = [np.linalg.inv(system.diagonal(1))]
-    rhs = [system.rhs]
-    for n in range(2, N + 1):
-        X = L @ inverse[-1]
-        inverse.append(np.linalg.inv(system.diagonal(n) - X @ U))
-        rhs.append(-_apply(X, rhs[-1]))
-    q = [_apply(inverse[-1], rhs[-1])]
-    for n in range(N - 2, -1, -1):
-        q.append(_apply(inverse[n], rhs[n] - _apply(U, q[-1])))
-    return np.stack(q[::-1])
-
-
-def solve_rgf(system: StackSystem) -> np.ndarray:
-    """Recursive Green's function: right-connected ``g_l`` from the far face, then the
-    response column ``q_{l+1} = -g_{l+1} Z_{-1} q_l``; ``q~`` (N, n_omega, s)."""
-    N, U, L = system.n_layers, system.upper, system.lower
-    g = [None] * (N + 1)
-    g[N] = np.linalg.inv(system.diagonal(N))
-    for n in range(N - 1, 0, -1):
-        g[n] = np.linalg.inv(system.diagonal(n) - U @ g[n + 1] @ L)
-    q = [np.einsum("wab,wb->wa", g[1], system.rhs)]
-    for n in range(2, N + 1):
-        q.append(-np.einsum("wab,wbc,wc->wa", g[n], L, q[-1]))
-    return np.stack(q)
-
-
 def _layer_damping(system: StackSystem, n: int) -> np.ndarray:
     first, middle, last, _ = system.damping
     if system.n_layers == 1:
@@ -367,8 +352,10 @@ def transmission(
     root = np.sqrt(layers.mass)
     far, near = q[-1] / root, q[0] / root
     if leads == "semi-infinite":
+        # a wave at a band edge (zero group velocity) carries no power: T = 0 there
+        carried = 0.5 * w * system.scale * np.sum(np.abs(system.incident[0]) ** 2, axis=1)
         with np.errstate(divide="ignore", invalid="ignore"):
-            T = np.where(p_inc > 0, p_out / p_inc, 0.0)
+            T = np.where(p_inc > _NO_FLUX * carried, p_out / p_inc, 0.0)
     else:
         T = np.abs(far @ e.conj()) ** 2
     return Transmission(

@@ -158,3 +158,39 @@ def test_grouped_planes_and_oblique_incidence(fcc, w_L, direction, k_par, planes
         big = a.transmission > 1e-20
         np.testing.assert_allclose(b.transmission[big], a.transmission[big], rtol=1e-8)
     assert np.all(a.transmission[:, None] >= 0)
+
+
+def test_resonant_partial_stacks_are_solved_by_pivoting(fcc, w_L):
+    """At omega_L/2 two clamped layers resonate (omega_L sin(pi/6)): the second Thomas
+    pivot is singular; the frequency goes to scipy.sparse's pivoting LU and the energy
+    balance and both solvers still hold."""
+    from granphon.blocksolve import solve_sparse
+
+    frictional = gp.paper_crystal()
+    w_L0 = DiscreteFCC.from_crystal(frictional).cutoffs()["L"]
+    w = np.array([0.3, 0.5, 0.7]) * w_L0
+    for leads in ("rigid-absorbing", "semi-infinite"):
+        a = gp.transmission(frictional, (1, 0, 0), 10, w, "L", leads)
+        b = gp.transmission(frictional, (1, 0, 0), 10, w, "L", leads, method="rgf")
+        np.testing.assert_allclose(a.power_in, a.power_out, rtol=1e-10)
+        np.testing.assert_allclose(a.transmission, 1.0, rtol=1e-10)
+        np.testing.assert_allclose(b.transmission, 1.0, rtol=1e-10)
+    layers = layer_blocks(frictional, (1, 0, 0), nearest=True)
+    system = stack_system(layers, w, 10, "rigid-absorbing", layers.polarisation("L"))
+    np.testing.assert_allclose(solve_stack(system), solve_sparse(system, [0, 1, 2]), atol=1e-12)
+
+
+def test_exact_band_edges_stay_finite(fcc, w_L):
+    """At the band edges (zero group velocity, two Bloch waves coalescing) every lead
+    model gives finite T, both solvers agree and the energy balances."""
+    cf = DiscreteFCC.from_crystal(fcc)
+    cut, top = cf.cutoffs(), cf.gamma_frequencies()["R"]
+    w = np.array([cut["L"], cut["R"], cut["RTTR1"], cut["RTTR2"], top, 0.4 * w_L])
+    for leads in ("rigid-absorbing", "semi-infinite", "rigid-free"):
+        for excitation in "LTR":
+            a = gp.transmission(fcc, (1, 0, 0), 8, w, excitation, leads)
+            b = gp.transmission(fcc, (1, 0, 0), 8, w, excitation, leads, method="rgf")
+            assert np.all(np.isfinite(a.transmission)) and np.all(a.transmission >= 0)
+            scale = 0.5 * w * KN * np.abs(a.near_face).max() ** 2  # W for this motion
+            assert np.all(np.abs(a.power_in - a.power_out) < 1e-8 * scale)
+            np.testing.assert_allclose(b.far_face, a.far_face, atol=1e-8 * np.abs(a.far_face).max())
