@@ -71,8 +71,11 @@ def plot_complex_bands(
             right.plot(
                 kh.imag[s], F[s], marker, ms=1.5 if marker == "." else 2, mew=0.6, color=colour
             )
-    for marker, text in ((".", "Re k = 0"), ("x", "Re k h = pi"), ("+", "0 < |Re k| h < pi")):
-        right.plot([], [], marker, color="0.3", label=f"evanescent, {text}")
+    shown = fwd & ~prop & (kh.imag < max_decay)
+    kinds = ((centre, ".", "Re k = 0"), (edge, "x", "Re k h = pi"))
+    for where, marker, text in (*kinds, (~centre & ~edge, "+", "0 < |Re k| h < pi")):
+        if np.any(shown & where):  # a legend entry for the kinds present
+            right.plot([], [], marker, color="0.3", label=f"evanescent, {text}")
     left.set_xlim(0, 1)
     right.set_xlim(0, max_decay)
     left.set_xlabel(r"propagating: $\mathrm{Re}\,k\,h/\pi$")
