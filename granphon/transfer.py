@@ -159,6 +159,17 @@ class ComplexBands:
         """Fraction of the rotational part about ``direction``."""
         return self._fractions(1, self.layers.direction)
 
+    @property
+    def labels(self) -> np.ndarray:
+        """The paper's labels of each root, (n_omega, n_roots) str, from its layer
+        amplitude: ``L`` (translation along the direction), ``TR`` (transverse
+        translation), ``R`` (rotation about the direction), ``RT`` (transverse rotation)."""
+        trans = self.translational
+        longi, axial = np.nan_to_num(self.longitudinal), np.nan_to_num(self.axial)
+        return np.where(
+            trans >= 0.5, np.where(longi >= 0.5, "L", "TR"), np.where(axial >= 0.5, "R", "RT")
+        )
+
     def __repr__(self) -> str:
         prop = self.propagating.sum(axis=1)
         return (

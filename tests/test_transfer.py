@@ -146,3 +146,13 @@ def test_decay_above_the_longitudinal_cutoff(fcc):
     np.testing.assert_allclose(got, 2 * np.arccosh(ratio), rtol=1e-9)
     re = np.take_along_axis(cb.k.real, L[:, None], 1)[:, 0] * cb.spacing
     np.testing.assert_allclose(re, np.pi, rtol=1e-9)  # the X point: alternating layers
+
+
+def test_labels_of_the_propagating_roots(fcc):
+    """Below the TR cut-off only L (one pair) and TR (two polarisations) propagate; the
+    labels come from the layer amplitudes (u_x pure for L, (u_y, w_z) for TR)."""
+    w_tr = DiscreteFCC.from_crystal(fcc).cutoffs()["TR"]
+    cb = fcc.complex_k(np.array([0.2, 0.6]) * w_tr)
+    for i in range(2):
+        names, counts = np.unique(cb.labels[i][cb.propagating[i]], return_counts=True)
+        assert dict(zip(names, counts, strict=True)) == {"L": 2, "TR": 4}

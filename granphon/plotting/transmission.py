@@ -29,15 +29,8 @@ _NAMES = {"L": "L", "TR": "TR", "RT": "RT", "R": "R"}
 
 
 def root_labels(cb: ComplexBands) -> np.ndarray:
-    """The paper's labels of each root (n_omega, n_roots) from its layer amplitude:
-    ``L`` (translation along the direction), ``TR`` (transverse translation), ``R``
-    (rotation about the direction), ``RT`` (transverse rotation)."""
-    trans = cb.translational
-    longi = np.nan_to_num(cb.longitudinal)
-    axial = np.nan_to_num(cb.axial)
-    return np.where(
-        trans >= 0.5, np.where(longi >= 0.5, "L", "TR"), np.where(axial >= 0.5, "R", "RT")
-    )
+    """The paper's labels of each root (n_omega, n_roots): :attr:`ComplexBands.labels`."""
+    return cb.labels
 
 
 def plot_complex_bands(
