@@ -18,6 +18,7 @@ from .packing import make_packing
 from .paper import paper_crystal, paper_glass
 from .spacegroup import symmetry
 from .substrate import ElasticHalfSpace
+from .transmission import transmission
 from .walls import Wall
 
 __version__ = "0.1.0"
@@ -40,4 +41,5 @@ __all__ = [
     "symmetry",
     "paper_glass",
     "paper_crystal",
+    "transmission",
 ]

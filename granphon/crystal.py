@@ -42,6 +42,7 @@ if TYPE_CHECKING:
     from .dynamics import DynamicalMatrix, Modes
     from .mechanisms import ZeroModeReport
     from .surface_waves import SurfaceResponse, SurfaceWaves
+    from .transfer import ComplexBands
 
 __all__ = ["Contacts", "GranularCrystal", "cross_matrix", "contact_blocks", "find_contacts"]
 
@@ -341,3 +342,16 @@ class GranularCrystal:
         from .surface_waves import surface_response
 
         return surface_response(self, k, omega, loss)
+
+    def complex_k(
+        self,
+        omega: ArrayLike,
+        direction: ArrayLike = (1.0, 0.0, 0.0),
+        k_par: ArrayLike | None = None,
+    ) -> ComplexBands:
+        """Complex wavenumbers (rad/m) along ``direction`` at real ``omega`` (rad/s): the
+        complex band structure of the layered packing; see
+        :func:`granphon.transfer.complex_k`."""
+        from .transfer import complex_k
+
+        return complex_k(self, omega, direction, k_par)

@@ -18,6 +18,7 @@ from .paper import (
 )
 from .substrates import SUBSTRATE_FIGURES, substrate_figures
 from .summary import SUMMARY, summary_table
+from .transmission import TRANSMISSION_FIGURES, transmission_figures
 
 __all__ = ["make_all"]
 
@@ -51,6 +52,7 @@ def make_all(
     sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
     groups = (DISCRETE_FIGURES, CONTINUUM_FIGURES, BOUNDARY_FIGURES, LOSS_FIGURES)
     groups += (SUBSTRATE_FIGURES,)
+    groups += (TRANSMISSION_FIGURES,)
     names = tuple(name for group in groups for name in group) + tuple(sims)
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
@@ -59,6 +61,7 @@ def make_all(
         lambda: boundary_figures(outdir, force=force),
         lambda: loss_figures(outdir, force=force),
         lambda: substrate_figures(outdir, force=force),
+        lambda: transmission_figures(outdir, force=force),
     ]
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))
