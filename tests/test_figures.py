@@ -13,7 +13,7 @@ def test_summary_table_flags_the_longitudinal_cutoff_typo_and_nothing_else_in_se
     assert len(typo) == 3 and all("eqcutoffL" in r and "reproduced / typo" in r for r in typo)
 
 
-def test_figures_command_writes_discrete_and_continuum_figures(tmp_path):
+def test_figures_command_writes_discrete_and_continuum_figures(tmp_path, monkeypatch):
     assert main(["figures", "--out", str(tmp_path), "--no-simulation"]) == 0
     names = {p.name for p in tmp_path.iterdir()}
     assert {
@@ -24,7 +24,13 @@ def test_figures_command_writes_discrete_and_continuum_figures(tmp_path):
         "summary.md",
     } <= names
     assert all((tmp_path / n).stat().st_size > 1000 for n in names)
-    # a second run overwrites (with or without --force)
+    # a second run overwrites (with or without --force); its figure makers are stubbed
+    # out (each has its own test), so that this checks the existing-file path only
+    import granphon.figures.make as make
+
+    for name in dir(make):
+        if name.endswith("_figures") and callable(getattr(make, name)):
+            monkeypatch.setattr(make, name, lambda *a, **k: [])
     (tmp_path / "summary.md").write_text("old")
     assert main(["figures", "--out", str(tmp_path), "--no-simulation"]) == 0
     assert (tmp_path / "summary.md").read_text() != "old"
