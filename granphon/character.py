@@ -131,3 +131,30 @@ def classify(
     """
     trans, long_, axial = mode_character(eigenvectors, directions)
     return trans, long_, axial, mode_labels(trans, long_, axial)
+
+
+def character_fields(
+    eigenvectors: np.ndarray, k: np.ndarray, direction: np.ndarray | None, shape: tuple
+) -> dict[str, np.ndarray]:
+    """The character fields of a modes object (``translational``, ``longitudinal``,
+    ``axial``, ``labels``), each reshaped to ``shape + (nb,)``: :func:`classify` of the
+    mode columns along :func:`mode_directions`.
+
+    Parameters
+    ----------
+    eigenvectors : ndarray, shape (N, 6n, nb) or (N, 3, nb)
+        Mass-weighted mode columns, one set per wave vector.
+    k : ndarray, shape (..., 3)
+        Wave vectors (rad/m), N of them.
+    direction : ndarray (3,) or (..., 3), or None
+        Direction for k = 0 (see :func:`mode_directions`).
+    shape : tuple
+        Leading shape of the caller's k array.
+    """
+    trans, long_, axial, labels = classify(eigenvectors, mode_directions(k, direction))
+    nb = trans.shape[-1]
+    names = ("translational", "longitudinal", "axial", "labels")
+    return {
+        n: a.reshape(tuple(shape) + (nb,))
+        for n, a in zip(names, (trans, long_, axial, labels), strict=True)
+    }

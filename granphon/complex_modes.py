@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .character import classify, mode_directions
+from .character import character_fields
 from .dynamics import _as_direction, as_kpoints
 from .errors import GranphonError
 
@@ -144,17 +144,13 @@ def complex_modes(
     for start in range(0, len(flat), step):
         sl = slice(start, start + step)
         omega[sl], vec[sl] = _roots(dyn, flat[sl])
-    trans, long_, axial, labels = classify(vec, mode_directions(k, d))
     shp = k.shape[:-1]
     overdamped = (omega.real == 0) & (omega.imag < 0)
     return ComplexModes(
         k=k,
         omega=omega.reshape(shp + (nb,)),
         eigenvectors=vec.reshape(shp + (nb, nb)),
-        translational=trans.reshape(shp + (nb,)),
-        longitudinal=long_.reshape(shp + (nb,)),
-        axial=axial.reshape(shp + (nb,)),
-        labels=labels.reshape(shp + (nb,)),
+        **character_fields(vec, k, d, shp),
         overdamped=overdamped.reshape(shp + (nb,)),
     )
 

@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .character import classify, mode_character, mode_directions, mode_labels
+from .character import character_fields, mode_character, mode_labels
 from .errors import GranphonError
 from .fourier import BlochSum
 from .spacegroup import inversion_permutation
@@ -407,15 +407,11 @@ class DynamicalMatrix:
         k = self.check_wave_vectors(as_kpoints(k))
         d = None if direction is None else _as_direction(direction)
         omega, vec = self.eigh(k.reshape(-1, 3))
-        trans, long_, axial, labels = classify(vec, mode_directions(k, d))
         shp = k.shape[:-1]
         nb = self.size
         return Modes(
             k=k,
             omega=omega.reshape(shp + (nb,)),
             eigenvectors=vec.reshape(shp + (nb, nb)),
-            translational=trans.reshape(shp + (nb,)),
-            longitudinal=long_.reshape(shp + (nb,)),
-            axial=axial.reshape(shp + (nb,)),
-            labels=labels.reshape(shp + (nb,)),
+            **character_fields(vec, k, d, shp),
         )
