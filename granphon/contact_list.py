@@ -19,7 +19,7 @@ from .contacts import ContactLaw
 from .errors import GranphonError
 from .packing import _UNIT_HINT, _check_sizes, length_scale, reduced_cell, validate_packing
 
-__all__ = ["Contacts", "find_contacts"]
+__all__ = ["Contacts", "find_contacts", "lever_arms"]
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,13 @@ class Contacts:
         Stiffnesses (N/m, N m/rad).
     reverse : int array (E,)
         Index of the same contact seen from the other bead.
+    arm_i, arm_j : float arrays (E,)
+        Lever arms (m): distances from the centres of beads ``i`` and ``j`` to the
+        contact point, ``arm_i = (|D|^2 + r_i^2 - r_j^2) / (2 |D|)``, ``arm_j = |D| -
+        arm_i`` (:func:`lever_arms`); default ``r_i``, ``r_j`` (beads that just touch).
+    force : float array (E,)
+        Compressive normal force carried in the reference state, N (> 0 pushes the beads
+        apart; default 0); read with ``prestress`` (:mod:`granphon.prestress`).
     """
 
     i: np.ndarray
@@ -57,8 +64,15 @@ class Contacts:
     g_b: np.ndarray
     g_t: np.ndarray
     reverse: np.ndarray
+    arm_i: np.ndarray | None = None
+    arm_j: np.ndarray | None = None
+    force: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        defaults = {"arm_i": self.r_i, "arm_j": self.r_j, "force": np.zeros(len(self.i))}
+        for name, value in defaults.items():
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, value)
         # read-only copies: the crystal caches its dynamical matrix from these arrays
         for f in fields(self):
             object.__setattr__(self, f.name, _read_only(getattr(self, f.name)))
@@ -78,6 +92,34 @@ class Contacts:
     def coordination(self, n_beads: int) -> np.ndarray:
         """Number of contacts of each bead, shape (n_beads,)."""
         return np.bincount(self.i, minlength=n_beads)
+
+
+def lever_arms(length: ArrayLike, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Distances (m) from the centres of beads ``i`` and ``j`` to their contact point.
+
+    The contact point lies on the plane of the two spheres' overlap lens (the circle
+    where their surfaces meet), ``l_i = (|D|^2 + r_i^2 - r_j^2) / (2 |D|)`` from bead
+    ``i`` and ``l_j = |D| - l_i`` from bead ``j``: ``|D|/2`` for equal beads (the
+    paper's ``D/2``, eq. ``eqforce``), ``r_i`` for beads that just touch.  Because
+    ``l_i + l_j = |D|``, a rigid rotation of the pair makes the contact points of the
+    two beads move together (no slip), whatever the overlap.
+
+    Parameters
+    ----------
+    length : array_like, shape (E,)
+        Centre distances ``|D|`` (m, > 0).
+    r_i, r_j : array_like, shape (E,)
+        Radii of the two beads (m).
+
+    Returns
+    -------
+    arm_i, arm_j : ndarray, shape (E,)
+        m.
+    """
+    d = np.asarray(length, float)
+    r_i, r_j = np.asarray(r_i, float), np.asarray(r_j, float)
+    arm_i = (d**2 + r_i**2 - r_j**2) / (2.0 * d)
+    return arm_i, d - arm_i
 
 
 def _read_only(values: ArrayLike) -> np.ndarray:
@@ -191,7 +233,13 @@ def find_contacts(
     r_i, r_j = radius[ii], radius[jj]
     k_n, k_s, g_b, g_t = _law_stiffness(contact, r_i, r_j)
     reverse = np.concatenate([np.arange(m, 2 * m), np.arange(m)])
-    return Contacts(ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse)
+    # the contact point at the contact plane (= r_i for beads that touch exactly); both
+    # directions from the same numbers, so that H_ji = H_ij^T exactly
+    a_i, a_j = lever_arms(np.linalg.norm(branch, axis=1), radius[i], radius[j])
+    arm_i, arm_j = np.concatenate([a_i, a_j]), np.concatenate([a_j, a_i])
+    return Contacts(
+        ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse, arm_i, arm_j
+    )
 
 
 def _check_tolerance(tolerance: object) -> float:

@@ -336,7 +336,9 @@ def contact_blocks(
     normal : array_like, shape (E, 3)
         Unit normals from bead ``i`` to bead ``j``.
     r_i, r_j : array_like, shape (E,)
-        Radii (m) of the two beads.
+        Lever arms (m): distances from the centres of the two beads to the contact
+        point, the radii for beads that just touch
+        (:func:`granphon.contact_list.lever_arms` for contacts with overlap).
     k_n, k_s, g_b, g_t : array_like, shape (E,)
         Normal, sliding (N/m), rolling and twisting (N m/rad) stiffness, as in
         :func:`contact_matrices`.

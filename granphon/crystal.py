@@ -13,7 +13,7 @@ crystal.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -30,6 +30,7 @@ from .packing import (
     periodic_reciprocal,
     validate_packing,
 )
+from .prestress import contact_force_constants
 from .walls import Wall, find_wall_contacts, wall_blocks
 
 if TYPE_CHECKING:
@@ -75,10 +76,12 @@ class GranularCrystal:
 
     Attributes
     ----------
-    contact : ContactLaw
-        The contact law.
+    contact : ContactLaw or None
+        The contact law; None for a crystal built from a contact table
+        (:meth:`from_contacts`), whose stiffnesses are per contact.
     tolerance : float
-        Relative tolerance of contact detection.
+        Relative tolerance of contact detection (of a table's contact geometry for
+        :meth:`from_contacts`).
     contacts : Contacts
         Directed contact list (read-only arrays).
     mass, inertia : ndarray (n,)
@@ -107,10 +110,62 @@ class GranularCrystal:
         own = atoms.copy()
         on_walls = find_wall_contacts(own, walls, contact, tolerance)
         contacts = find_contacts(own, contact, tolerance, held=on_walls.bead)
-        c = contacts
-        H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.k_n, c.k_s, c.g_b, c.g_t)
+        self._assemble(own, contact, tolerance, contacts, walls, on_walls)
+
+    @classmethod
+    def from_contacts(
+        cls,
+        atoms: Atoms,
+        contacts: Mapping[str, ArrayLike],
+        prestress: bool = True,
+        walls: Sequence[Wall] | None = None,
+        *,
+        tolerance: float = 0.05,
+    ) -> GranularCrystal:
+        """A crystal from an explicit contact table: per-contact stiffness and prestress.
+
+        Parameters
+        ----------
+        atoms : ase.Atoms
+            A packing (positions and cell in m, any ``pbc``, arrays ``diameter`` in m and
+            ``density`` in kg/m^3); copied.
+        contacts : Mapping of str to array_like
+            Each undirected contact once (:mod:`granphon.explicit`): ``i``, ``j`` (C,)
+            bead indices, ``shift`` (C, 3) cell shifts of bead ``j``, ``k_n``, ``k_s``
+            (C,) N/m, optional ``g_b``, ``g_t`` (C,) N m/rad and ``force`` (C,) N (the
+            compressive normal force of the reference state, > 0 pushes apart).
+        prestress : bool
+            Add each contact's geometric stiffness ``-(f/|D|)(I - n n)`` to its
+            translational block (:mod:`granphon.prestress`: derived from the pair energy
+            of the normal force; the normal force adds nothing to the rotations).
+        walls : sequence of Wall, optional
+            Rigid planes, each with its own contact law (``Wall(..., contact=law)``).
+        tolerance : float
+            Largest relative gap or overlap ``| |D| - (r_i + r_j) | / (r_i + r_j)`` of a
+            listed contact (default 0.05, :data:`granphon.explicit.GAP_TOLERANCE`).
+
+        Returns
+        -------
+        GranularCrystal
+            An ordinary crystal whose :attr:`contact` is None (no single law: code that
+            needs one refuses); the contact point of every contact at its lever arm
+            ``(|D|^2 + r_i^2 - r_j^2) / (2|D|)`` from bead ``i``.
+        """
+        from .explicit import explicit_contacts, explicit_wall_contacts
+
+        validate_packing(atoms)
+        own = atoms.copy()
+        table = explicit_contacts(own, contacts, prestress, tolerance)
+        on_walls = explicit_wall_contacts(own, walls)
+        crystal = cls.__new__(cls)
+        crystal._assemble(own, None, float(tolerance), table, walls, on_walls)
+        return crystal
+
+    def _assemble(self, own, contact, tolerance, contacts, walls, on_walls) -> None:
+        """Set every attribute from a packing and its contact lists (both routes)."""
+        H_ii, H_ij = contact_force_constants(contacts)
         onsite = np.zeros((len(own), 6, 6))
-        np.add.at(onsite, c.i, H_ii)
+        np.add.at(onsite, contacts.i, H_ii)
         np.add.at(onsite, on_walls.bead, wall_blocks(on_walls))
         init = object.__setattr__
         init(self, "_atoms", own)
@@ -124,7 +179,7 @@ class GranularCrystal:
         init(self, "onsite", _read_only(onsite))
         init(self, "offsite", _read_only(H_ij))
         init(self, "_dyn", None)
-        warn_mechanisms(self, stacklevel=3)
+        warn_mechanisms(self, stacklevel=4)
 
     def __setattr__(self, name: str, value) -> None:
         raise ReadOnlyError(
@@ -225,9 +280,10 @@ class GranularCrystal:
         return self._atoms.arrays["diameter"].copy()
 
     def __repr__(self) -> str:
+        law = "None (contact table)" if self.contact is None else repr(self.contact)
         return (
             f"GranularCrystal({self._atoms.get_chemical_formula()}, n_beads={self.n_beads}, "
-            f"contacts={self.contacts.n_undirected}, contact={self.contact!r})"
+            f"contacts={self.contacts.n_undirected}, contact={law})"
         )
 
     # --- the dynamical matrix and its answers (granphon.dynamics) ------------------------

@@ -133,6 +133,11 @@ class DiscreteFCC:
                 f"the closed forms of Sec. III need a one-bead FCC cell with 12 contacts, got "
                 f"{crystal.n_beads} bead(s) and {len(c)} directed contacts: {fix}"
             )
+        if np.any(c.force != 0):
+            raise GranphonError(
+                "the contacts carry a normal force (prestress, GranularCrystal.from_contacts): "
+                f"the closed forms of Sec. III have no geometric stiffness; {fix}"
+            )
         stiff = np.stack([c.k_n, c.k_s, c.g_b, c.g_t])
         if not np.allclose(stiff, stiff[:, :1], rtol=1e-12, atol=0):
             raise GranphonError(

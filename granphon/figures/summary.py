@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import GranphonError
 from ..paper import DENSITY, DIAMETER, paper_crystal
 from ..units import frequency_factor
 
@@ -85,6 +86,8 @@ def _row(
 
 def _stiffness(crystal: GranularCrystal) -> tuple[float, ...]:
     c = crystal.contact
+    if c is None:  # pragma: no cover - the summary is of the paper's crystals
+        raise GranphonError("the paper's closed forms need one contact law, not a table")
     return c.k_n, c.k_s, c.g_b, c.g_t, crystal.mass[0], np.pi * DENSITY * A**3
 
 

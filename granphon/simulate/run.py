@@ -57,6 +57,12 @@ def _hertz_law(crystal: GranularCrystal, nonlinear: bool | HertzMindlin) -> Hert
     crystal's contacts (their ``k_n`` must be its linearisation)."""
     if nonlinear in (False, None):
         return None
+    if crystal.contact is None:
+        raise GranphonError(
+            "a nonlinear run needs a crystal built with one HertzMindlin law (its Hertz "
+            "correction assumes every contact at that law's static force); this one comes from "
+            "a contact table (GranularCrystal.from_contacts): run it with nonlinear=False"
+        )
     if nonlinear is True:
         hertz = crystal.contact
         if not isinstance(hertz, HertzMindlin):

@@ -133,11 +133,20 @@ def bead_types(diameter: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
 
 
 def check_crystal(crystal: object) -> None:
-    """Raise a :class:`GranphonError` unless ``crystal`` is a granphon crystal."""
+    """Raise a :class:`GranphonError` unless ``crystal`` is a granphon crystal with a
+    contact law (``pair_coeff`` is written per pair of bead types, from the law)."""
     if not isinstance(crystal, GranularCrystal):
         raise GranphonError(
             f"expected a granphon GranularCrystal, got {type(crystal).__name__}: build one "
             "with granphon.GranularCrystal(atoms, contact)"
+        )
+    if crystal.contact is None:
+        raise GranphonError(
+            "this crystal was built from a contact table (GranularCrystal.from_contacts): its "
+            "stiffnesses are per contact and may carry prestress, which LAMMPS's pair_coeff "
+            "per pair of bead types cannot hold; write the packing itself for a LAMMPS "
+            "relaxation (granphon.io.lammps.write_packing) or build the crystal from a "
+            "contact law"
         )
 
 
