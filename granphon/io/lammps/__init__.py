@@ -19,7 +19,11 @@ granphon's own simulation (:func:`granphon.simulate.dispersion_map`).
 * :mod:`~granphon.io.lammps.job`: :class:`LammpsJob`, the pure :func:`input_script`,
   :func:`write_lammps`;
 * :mod:`~granphon.io.lammps.run`: :func:`run_lammps`;
-* :mod:`~granphon.io.lammps.readback`: :class:`LayerSamples`, :func:`read_layer_samples`.
+* :mod:`~granphon.io.lammps.readback`: :class:`LayerSamples`, :func:`read_layer_samples`;
+* :mod:`~granphon.io.lammps.packing`: a (polydisperse) packing compressed and relaxed
+  in LAMMPS under Hertz contacts (:func:`write_packing`, :func:`run_packing`);
+* :mod:`~granphon.io.lammps.packing_readback`: the relaxed packing and its contact table
+  read back (:func:`read_packing`), for ``GranularCrystal.from_contacts``.
 
 ``granphon.lammps`` is the same API under its former name.  Install the optional
 extra with ``pip install "granphon[lammps]"`` (the PyPI ``lammps`` wheel with the
@@ -43,6 +47,8 @@ from .job import (
     read_job,
     write_lammps,
 )
+from .packing import PackingJob, run_packing, write_packing
+from .packing_readback import read_packing
 from .readback import LayerSamples, read_layer_samples
 from .run import run_lammps
 from .runtime import INSTALL_HINT, lammps_available
@@ -62,4 +68,8 @@ __all__ = [
     "read_layer_samples",
     "input_script",
     "read_job",
+    "PackingJob",
+    "write_packing",
+    "run_packing",
+    "read_packing",
 ]
