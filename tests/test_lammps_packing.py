@@ -77,6 +77,7 @@ def crystal(atoms, table):
 @needs_lammps
 def test_lammps_relaxed_polydisperse_packing_balances_and_is_hertz(tmp_path):
     job, atoms, table = relax(tmp_path, cubic_fcc(2, spread=3e-4), strain=1e-3)
+    assert job.converged
     D = branch_vectors(atoms, table)
     length = np.linalg.norm(D, axis=1)
     n = D / length[:, None]
@@ -124,11 +125,28 @@ def test_lammps_monodisperse_fcc_folds_the_prestressed_one_bead_bands(tmp_path):
     np.testing.assert_allclose(w**2, folded**2, rtol=0, atol=1e-10 * w.max() ** 2)
 
 
+@needs_lammps
+def test_lammps_triclinic_polydisperse_hcp_on_two_mpi_ranks(tmp_path):
+    atoms = gp.make_packing(gp.hcp(A, RHO).repeat((3, 3, 2)), None, None)
+    atoms.arrays["diameter"] *= 1 + 3e-4 * np.random.default_rng(1).normal(size=len(atoms))
+    job = run_packing(write_packing(atoms, GLASS, tmp_path, strain=1e-3), ranks=2)
+    assert job.triclinic and job.converged and job.iterations > 0
+    relaxed, table = read_packing(tmp_path, GLASS)
+    np.testing.assert_allclose(relaxed.cell, atoms.cell * (1 - 1e-3), rtol=0, atol=1e-15)
+    own = hertz_table(relaxed)
+    assert len(own["i"]) == len(table["i"])
+    np.testing.assert_allclose(np.sort(table["force"]), np.sort(own["force"]), rtol=1e-10)
+    k = np.array([[0.2, 0.1, 0.3]]) * np.pi / A
+    w = crystal(relaxed, own).omega(k)
+    np.testing.assert_allclose(crystal(relaxed, table).omega(k), w, rtol=1e-10)
+
+
 def test_packing_script_compresses_relaxes_and_dumps_contacts(tmp_path):
     job = write_packing(cubic_fcc(1), GLASS, tmp_path, strain=1e-4)
     script = (tmp_path / "in.granphon-packing").read_text()
     assert "hertz/material 63000000000.0 0.0 0.2 tangential linear_nohistory 0.0 0.0" in script
-    assert "fix squeeze all deform 1 x scale 0.9999 y scale 0.9999 z scale 0.9999" in script
+    assert "change_box all x scale 0.9999 y scale 0.9999 z scale 0.9999 remap" in script
+    assert "min_style fire" in script
     assert "pair/local dist force p10 p11 p12 cutoff radius" in script
     assert script == packing_script(job, 0.01 * A)
     assert job.command(64)[:3] == ["mpirun", "-np", "64"]
@@ -154,3 +172,11 @@ def test_write_packing_checks_its_numbers(tmp_path):
         write_packing(cubic_fcc(1), gp.LinearContact(1.0, 1.0), tmp_path)
     with pytest.raises(gp.GranphonError, match="strain"):
         write_packing(cubic_fcc(1), GLASS, tmp_path, strain=0.2)
+
+
+@needs_lammps
+def test_unconverged_lammps_relaxation_warns(tmp_path):
+    job = write_packing(cubic_fcc(2, spread=3e-4), GLASS, tmp_path, strain=1e-3, max_iterations=3)
+    with pytest.warns(gp.GranphonWarning, match="raise max_iterations"):
+        job = run_packing(job)
+    assert job.converged is False and job.iterations == 3

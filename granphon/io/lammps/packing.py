@@ -1,21 +1,23 @@
 """A packing compressed and relaxed in LAMMPS: the static equilibrium beyond one machine.
 
 :func:`write_packing` writes a (polydisperse) packing as a LAMMPS job that compresses
-it isotropically by ``strain`` (``fix deform``) and relaxes it by damped dynamics
-(``fix nve/sphere`` with ``fix viscous``) under frictionless Hertz contacts
-(``pair_style granular``, ``hertz/material E 0 nu``, ``tangential linear_nohistory 0
-0``: the same Hertz energy as :mod:`granphon.statics`), until the largest force
-component on a bead falls below ``force_tolerance`` times the Hertz force of the
-nominal overlap (``fix halt``).  It then dumps the beads (``id radius mass x y z fx fy
-fz``) and every contact (``compute property/local patom1 patom2`` and ``compute
-pair/local dist force p10 p11 p12``, both with ``cutoff radius``: overlapping pairs
-only).  :func:`run_packing` runs it in this process or with ``mpirun -np N lmp``;
-:func:`~granphon.io.lammps.packing_readback.read_packing` turns the dumps into
-``ase.Atoms`` and a contact table for ``GranularCrystal.from_contacts``.
+its cell isotropically by ``strain`` (``change_box ... remap``: every length scales by
+``1 - strain``) and relaxes the bead positions at that fixed cell with the FIRE
+minimiser (``min_style fire``, ``min_modify norm max``) under frictionless Hertz
+contacts (``pair_style granular``, ``hertz/material E 0 nu``, ``tangential
+linear_nohistory 0 0``: the Hertz energy of :mod:`granphon.statics`), until the
+largest force component on a bead falls below ``force_tolerance`` times the Hertz
+force of the nominal overlap ``strain * mean diameter``.  It then dumps the beads
+(``id radius mass x y z fx fy fz``) and every contact (``compute property/local
+patom1 patom2`` and ``compute pair/local dist force p10 p11 p12``, both with ``cutoff
+radius``: overlapping pairs only).  :func:`run_packing` runs it in this process or with
+``mpirun -np N lmp``; :func:`~granphon.io.lammps.packing_readback.read_packing` turns
+the dumps into ``ase.Atoms`` and a contact table for ``GranularCrystal.from_contacts``.
 
 LAMMPS's ``hertz/material`` force is ``4/3 E_eff sqrt(R_eff) delta^(3/2)`` with
 ``E_eff = E / (2 (1 - nu^2))`` for one material: granphon's
-:attr:`~granphon.HertzMindlin.effective_modulus`.
+:attr:`~granphon.HertzMindlin.effective_modulus` (tests/test_lammps_packing.py checks
+the forces read back against it to 1e-10).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import json
 import os
 import subprocess
 import time
+import warnings
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -31,7 +34,7 @@ import numpy as np
 from ase import Atoms
 
 from ...contacts import HertzMindlin
-from ...errors import GranphonError, check_int, check_positive
+from ...errors import GranphonError, GranphonWarning, check_int, check_positive
 from ...packing import validate_packing
 from .. import check_output_path
 from .coefficients import lammps_number
@@ -61,11 +64,9 @@ class PackingJob:
     strain : float
         Isotropic compression of the cell, relative (lengths scale by ``1 - strain``).
     timestep : float
-        s.
-    compress_steps, max_relax_steps : int
-        Steps of the compression and the largest number of relaxation steps.
-    damping : float
-        ``fix viscous`` drag coefficient, kg/s (force ``-damping v``).
+        FIRE's initial time step, s (its largest is ten times this).
+    max_iterations : int
+        Largest number of FIRE iterations.
     force_tolerance : float
         The relaxation stops when every force component on every bead is below this
         fraction of ``reference_force``.
@@ -73,6 +74,12 @@ class PackingJob:
         Hertz force of the nominal overlap ``strain * mean diameter``, N.
     triclinic : bool
         Whether the box has tilt factors.
+    elapsed : float
+        Wall time of the LAMMPS run, s (NaN before :func:`run_packing`).
+    iterations : int
+        FIRE iterations of the run (-1 before :func:`run_packing`).
+    converged : bool or None
+        Whether FIRE stopped on the force tolerance (None before :func:`run_packing`).
     """
 
     directory: Path
@@ -81,13 +88,13 @@ class PackingJob:
     poisson: float
     strain: float
     timestep: float
-    compress_steps: int
-    max_relax_steps: int
-    damping: float
+    max_iterations: int
     force_tolerance: float
     reference_force: float
     triclinic: bool = False
     elapsed: float = float("nan")
+    iterations: int = -1
+    converged: bool | None = None
 
     def lammps_arguments(self) -> list[str]:
         """LAMMPS's command-line options (log file, no screen), without ``-in``."""
@@ -153,10 +160,10 @@ def packing_script(
     ``xy xz yz`` of a triclinic box (m)."""
     num = lammps_number
     scale = 1.0 - job.strain
-    deform = " ".join(f"{a} scale {num(scale)}" for a in "xyz")
+    squeeze = " ".join(f"{a} scale {num(scale)}" for a in "xyz")
     if job.triclinic:
         pairs = zip(("xy", "xz", "yz"), tilt, strict=True)
-        deform += " " + " ".join(f"{a} final {num(t)}" for a, t in pairs)
+        squeeze += " " + " ".join(f"{a} final {num(t)}" for a, t in pairs)
     halt = job.force_tolerance * job.reference_force
     lines = [
         f"# granphon -> LAMMPS: compress {job.n_beads} beads by {job.strain:g} and relax",
@@ -173,18 +180,13 @@ def packing_script(
         "tangential linear_nohistory 0.0 0.0 damping velocity",
         f"neighbor {num(skin)} bin",
         "neigh_modify delay 0 every 1 check yes",
+        f"change_box all {squeeze} remap",
         f"timestep {num(job.timestep)}",
-        "fix integrate all nve/sphere",
-        f"fix damp all viscous {num(job.damping)}",
-        f"fix squeeze all deform 1 {deform} remap x",
-        "thermo_style custom step time ke fmax press",
-        f"thermo {max(job.compress_steps // 10, 1)}",
-        f"run {job.compress_steps}",
-        "unfix squeeze",
-        "variable fmax equal fmax",
-        f"fix stop all halt 100 v_fmax < {num(halt)} error continue",
-        f"run {job.max_relax_steps}",
-        "unfix stop",
+        "thermo_style custom step fmax fnorm press",
+        f"thermo {max(job.max_iterations // 100, 1)}",
+        "min_style fire",
+        "min_modify norm max",
+        f"minimize 0.0 {num(halt)} {job.max_iterations} {10 * job.max_iterations}",
         "compute ids all property/local patom1 patom2 cutoff radius",
         "compute pairs all pair/local dist force p10 p11 p12 cutoff radius",
         f"dump contacts all local 1 {CONTACTS} c_ids[1] c_ids[2] c_pairs[1] c_pairs[2] "
@@ -199,23 +201,18 @@ def packing_script(
 
 
 def _defaults(atoms: Atoms, material: HertzMindlin, strain: float) -> dict[str, float]:
-    """Reference force (N), time step (s) and drag (kg/s) of the compressed packing."""
+    """Reference force (N) and FIRE's initial time step (s) of the compressed packing:
+    ``0.1 / omega_max`` of the lightest bead on 12 contacts of the stiffest, at three times
+    the nominal overlap."""
     d = np.asarray(atoms.arrays["diameter"], float)
     mass = np.pi / 6 * d**3 * np.asarray(atoms.arrays["density"], float)
-    r_eff = float(np.mean(d)) / 4
-    overlap = strain * float(np.mean(d))
     E = material.effective_modulus
-    force = 4.0 / 3.0 * E * np.sqrt(r_eff) * overlap**1.5
-    k_max = 2.0 * E * np.sqrt(float(np.max(d)) / 4 * 3 * strain * float(np.max(d)))
+    overlap = strain * float(np.mean(d))
+    force = 4.0 / 3.0 * E * np.sqrt(float(np.mean(d)) / 4) * overlap**1.5
+    d_max = float(np.max(d))
+    k_max = 2.0 * E * np.sqrt(d_max / 4 * 3 * strain * d_max)
     omega_max = np.sqrt(12 * k_max / float(np.min(mass)))
-    k_mean = 1.5 * force / overlap
-    omega_mean = np.sqrt(k_mean / float(np.mean(mass)))
-    n_side = max(len(atoms) ** (1 / 3), 1.0)
-    return {
-        "reference_force": float(force),
-        "timestep": float(0.2 / omega_max),
-        "damping": float(2 * np.mean(mass) * omega_mean / n_side),
-    }
+    return {"reference_force": float(force), "timestep": float(0.1 / omega_max)}
 
 
 def write_packing(
@@ -224,11 +221,9 @@ def write_packing(
     directory: str | Path,
     strain: float = 1e-4,
     *,
-    compress_steps: int = 2000,
-    max_relax_steps: int = 200_000,
+    max_iterations: int = 100_000,
     force_tolerance: float = 1e-9,
     timestep: float | None = None,
-    damping: float | None = None,
 ) -> PackingJob:
     """Write the LAMMPS compression and relaxation of a periodic packing.
 
@@ -244,17 +239,14 @@ def write_packing(
         An existing folder.
     strain : float
         Isotropic compression of the cell (relative, in (0, 0.05)).
-    compress_steps, max_relax_steps : int
-        Steps of the compression (``fix deform``) and at most of the relaxation.
+    max_iterations : int
+        Largest number of FIRE iterations (a few thousand for 10^3 beads).
     force_tolerance : float
         Stop when every force component is below this fraction of the Hertz force of
         the nominal overlap ``strain * mean diameter`` (:attr:`PackingJob.reference_force`).
     timestep : float, optional
-        s; default ``0.2 / omega_max`` of the stiffest bead at three times the nominal
-        overlap.
-    damping : float, optional
-        ``fix viscous`` drag, kg/s; default ``2 m omega / N^(1/3)`` (mean bead mass,
-        mean contact frequency, N beads): about critical for the slowest long wave.
+        FIRE's initial time step, s; default ``0.1 / omega_max`` of the lightest bead
+        on 12 contacts of the stiffest at three times the nominal overlap.
 
     Returns
     -------
@@ -285,9 +277,7 @@ def write_packing(
         poisson=material.poisson,
         strain=strain,
         timestep=auto["timestep"] if timestep is None else check_positive("timestep", timestep),
-        compress_steps=check_int("compress_steps", compress_steps, 1),
-        max_relax_steps=check_int("max_relax_steps", max_relax_steps, 1),
-        damping=auto["damping"] if damping is None else check_positive("damping", damping),
+        max_iterations=check_int("max_iterations", max_iterations, 1),
         force_tolerance=check_positive("force_tolerance", force_tolerance),
         reference_force=auto["reference_force"],
         triclinic=triclinic,
@@ -339,7 +329,30 @@ def run_packing(
         if proc.returncode != 0:
             tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
             raise GranphonError(f"LAMMPS failed (exit {proc.returncode}): {' | '.join(tail)}")
-    return replace(job, elapsed=time.perf_counter() - start)
+    elapsed = time.perf_counter() - start
+    iterations, criterion = _minimization(job.directory / LOG)
+    converged = criterion == "force tolerance"
+    if not converged:
+        warnings.warn(
+            f"LAMMPS's FIRE relaxation stopped on {criterion!r} after {iterations} iterations, "
+            f"not on the force tolerance ({job.force_tolerance:g} of {job.reference_force:.4g} "
+            "N): the packing read back is not balanced to it; raise max_iterations",
+            GranphonWarning,
+            stacklevel=2,
+        )
+    return replace(job, elapsed=elapsed, iterations=iterations, converged=converged)
+
+
+def _minimization(log: Path) -> tuple[int, str]:
+    """FIRE iterations and stopping criterion of a finished run's log."""
+    iterations, criterion = -1, "unknown"
+    lines = log.read_text(errors="replace").splitlines() if log.is_file() else []
+    for line in lines:
+        if "Stopping criterion =" in line:
+            criterion = line.split("=", 1)[1].strip()
+        elif "Iterations, force evaluations =" in line:
+            iterations = int(line.split("=")[1].split()[0])
+    return iterations, criterion
 
 
 def _run_in_process(job: PackingJob) -> None:
