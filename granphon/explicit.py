@@ -33,6 +33,7 @@ geometric stiffness of :mod:`granphon.prestress`).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from ase import Atoms
@@ -40,6 +41,9 @@ from ase import Atoms
 from .contact_list import Contacts, _positive_shifts, lever_arms
 from .errors import GranphonError
 from .walls import Wall, WallContacts, find_wall_contacts
+
+if TYPE_CHECKING:
+    import granphon.contact_list
 
 __all__ = ["GAP_TOLERANCE", "REQUIRED", "explicit_contacts", "explicit_wall_contacts"]
 
@@ -178,7 +182,7 @@ def _check_geometry(
 
 def explicit_contacts(
     atoms: Atoms, table: Mapping, prestress: bool = True, tolerance: float = GAP_TOLERANCE
-) -> Contacts:
+) -> granphon.contact_list.Contacts:
     """The directed :class:`~granphon.contact_list.Contacts` of an explicit table.
 
     Parameters

@@ -14,7 +14,7 @@ The normal force of two elastic spheres depends on their overlap
 ``delta = r_i + r_j - |D|`` only, i.e. on the centre distance: a pair energy
 ``V(|D|)`` with ``V' = dV/d|D| = -f`` (``f`` the compressive normal force, N; for Hertz
 ``f = 4/3 E* sqrt(R*) delta^(3/2)``) and ``V'' = k_n``.  Its Hessian in the relative
-displacement ``u_j - u_i`` of the centres is
+displacement ``u_j - u_i`` of the centres is::
 
     d^2 V / dD dD = V'' n n + (V' / |D|) (I - n n) = k_n n n - (f / |D|) (I - n n),
 
@@ -54,7 +54,7 @@ from numpy.typing import ArrayLike
 from .contacts import contact_blocks
 
 if TYPE_CHECKING:
-    from .contact_list import Contacts
+    import granphon.contact_list
 
 __all__ = ["geometric_stiffness", "contact_force_constants"]
 
@@ -83,7 +83,7 @@ def geometric_stiffness(vector: ArrayLike, force: ArrayLike) -> np.ndarray:
     return -(f / length)[:, None, None] * transverse
 
 
-def contact_force_constants(contacts: Contacts) -> tuple[np.ndarray, ...]:
+def contact_force_constants(contacts: granphon.contact_list.Contacts) -> tuple[np.ndarray, ...]:
     """The 6x6 blocks of every directed contact: the law with lever arms, plus prestress.
 
     Parameters

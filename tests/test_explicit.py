@@ -328,3 +328,40 @@ def test_code_that_needs_one_law_refuses_a_table_crystal():
         DiscreteFCC.from_crystal(crystal)
     unstressed = gp.GranularCrystal.from_contacts(atoms, t, prestress=False)
     assert DiscreteFCC.from_crystal(unstressed).k_n == pytest.approx(gp.paper.paper_contact().k_n)
+
+
+def test_from_contacts_with_a_wall_of_its_own_law_matches_the_law_crystal():
+    from granphon.figures.boundaries import monolayer_crystal
+
+    law = monolayer_crystal(substrate=True)
+    explicit = gp.GranularCrystal.from_contacts(law.atoms, table_of(law), walls=law.walls)
+    assert len(explicit.wall_contacts) == len(law.wall_contacts) > 0
+    np.testing.assert_allclose(explicit.onsite, law.onsite, rtol=0, atol=1e-12 * law.onsite.max())
+    np.testing.assert_allclose(explicit.offsite, law.offsite, rtol=0, atol=1e-12 * law.onsite.max())
+
+
+@pytest.mark.filterwarnings("ignore::granphon.MechanismWarning")
+def test_law_crystal_contacts_within_tolerance_use_exact_lever_arms():
+    """A compressed trimer (overlaps 5e-4 of the contact distance, within the detection
+    tolerance 1e-3) of unequal beads: the arms are the lens plane's, so that a rigid
+    rotation costs no energy (with the radii as arms it would cost ~(5e-4)^2 k_s a^2)."""
+    from ase import Atoms
+
+    d = np.array([A, 0.7 * A, 1.2 * A])
+    pos = np.zeros((3, 3))
+    # place bead 2 so that both its contacts overlap by 5e-4 (two sphere intersections)
+    squeeze = 1 - 5e-4
+    pos[1] = [(d[0] + d[1]) / 2 * squeeze, 0, 0]
+    r02, r12 = (d[0] + d[2]) / 2 * squeeze, (d[1] + d[2]) / 2 * squeeze
+    x = (r02**2 - r12**2 + pos[1, 0] ** 2) / (2 * pos[1, 0])
+    pos[2] = [x, np.sqrt(r02**2 - x**2), 0.0]
+    atoms = gp.make_packing(Atoms("X3", positions=pos, cell=10 * A * np.eye(3), pbc=False), d, RHO)
+    crystal = gp.GranularCrystal(atoms, gp.LinearContact(1e5, 8e4, 1.0, 1.0))
+    c = crystal.contacts
+    assert len(c) == 6
+    np.testing.assert_allclose(c.arm_i + c.arm_j, np.linalg.norm(c.vector, axis=1), rtol=1e-15)
+    assert np.abs(c.arm_i - c.r_i).max() > 1e-5 * A
+    W = np.array([0.2, -0.7, 0.4])
+    q = np.hstack([np.cross(W, pos), np.tile(W, (3, 1))]).ravel()
+    energy = 0.5 * q @ stiffness_matrix(crystal) @ q
+    assert abs(energy) < 1e-12 * 1e5 * (A * np.linalg.norm(W)) ** 2
