@@ -198,7 +198,7 @@ def explicit_contacts(
 
     Returns
     -------
-    Contacts
+    granphon.contact_list.Contacts
         ``2 C`` directed contacts: the table's, then the reversed ones.
 
     Raises

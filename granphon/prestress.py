@@ -88,7 +88,7 @@ def contact_force_constants(contacts: granphon.contact_list.Contacts) -> tuple[n
 
     Parameters
     ----------
-    contacts : Contacts
+    contacts : granphon.contact_list.Contacts
         Directed contact list: its ``arm_i``, ``arm_j`` are the lever arms (m), its
         ``force`` the normal force (N) whose geometric stiffness is added
         (:func:`geometric_stiffness`; zero for a crystal built from a contact law).
