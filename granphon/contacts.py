@@ -21,6 +21,10 @@ contact point lies at ``r_i n`` from bead ``i`` and
 * relative rotation ``theta = w_j - w_i``,
 * force on ``i``: ``F = K delta``; torque on ``i``: ``G theta + r_i n x F``.
 
+Here ``r_i``, ``r_j`` are the lever arms: the distances from the centres to the contact
+point, the radii for beads that just touch, ``(|D|^2 + r_i^2 - r_j^2) / (2|D|)`` for
+contacts with overlap (:func:`granphon.contact_list.lever_arms`; the normal force's
+prestress is in :mod:`granphon.prestress`).
 For equal beads (``r_i = r_j = a/2``, branch vector ``D = a n``) this is exactly the
 paper's law with ``delta = u_j - u_i + 1/2 D x (w_i + w_j)``.  The law derives from
 the contact energy ``1/2 delta.K.delta + 1/2 theta.G.theta``, so the 12x12 contact

@@ -365,3 +365,11 @@ def test_law_crystal_contacts_within_tolerance_use_exact_lever_arms():
     q = np.hstack([np.cross(W, pos), np.tile(W, (3, 1))]).ravel()
     energy = 0.5 * q @ stiffness_matrix(crystal) @ q
     assert abs(energy) < 1e-12 * 1e5 * (A * np.linalg.norm(W)) ** 2
+
+
+def test_contact_title_refuses_a_table_crystal():
+    from granphon.plotting.bands import contact_title
+
+    atoms, t = _fcc_table()
+    with pytest.raises(gp.GranphonError, match="contact table"):
+        contact_title("fcc", gp.GranularCrystal.from_contacts(atoms, t).contact)

@@ -100,6 +100,12 @@ def place_legend(ax: Axes, ncol: int = 2, **kwargs):
 def contact_title(lattice: str, contact: ContactLaw) -> str:
     """A legible title for a packing and its contact law: ``fcc: k_n = 205.1 kN/m,
     ...`` (stiffnesses in kN/m, rolling/twisting in N m/rad in mathtext powers of ten)."""
+    if not hasattr(contact, "k_n"):
+        raise GranphonError(
+            f"contact_title needs a law with k_n, k_s, g_b, g_t (a LinearContact), got "
+            f"{type(contact).__name__}: a crystal built from a contact table (contact None) "
+            "has per-contact stiffnesses; write its title from crystal.contacts.k_n etc."
+        )
 
     def power(v: float) -> str:
         if v == 0:
