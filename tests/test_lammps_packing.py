@@ -129,9 +129,8 @@ def test_lammps_monodisperse_fcc_folds_the_prestressed_one_bead_bands(tmp_path):
 def test_lammps_triclinic_polydisperse_hcp_on_two_mpi_ranks(tmp_path):
     atoms = gp.make_packing(gp.hcp(A, RHO).repeat((3, 3, 2)), None, None)
     atoms.arrays["diameter"] *= 1 + 3e-4 * np.random.default_rng(1).normal(size=len(atoms))
-    job = run_packing(write_packing(atoms, GLASS, tmp_path, strain=1e-3), ranks=2)
-    assert job.triclinic and job.converged and job.iterations > 0
-    relaxed, table = read_packing(tmp_path, GLASS)
+    relaxed, table = lammps.relax_with_lammps(atoms, GLASS, tmp_path, strain=1e-3, ranks=2)
+    assert "Stopping criterion = force tolerance" in (tmp_path / "log.granphon-packing").read_text()
     np.testing.assert_allclose(relaxed.cell, atoms.cell * (1 - 1e-3), rtol=0, atol=1e-15)
     own = hertz_table(relaxed)
     assert len(own["i"]) == len(table["i"])

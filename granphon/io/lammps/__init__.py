@@ -23,7 +23,8 @@ granphon's own simulation (:func:`granphon.simulate.dispersion_map`).
 * :mod:`~granphon.io.lammps.packing`: a (polydisperse) packing compressed and relaxed
   in LAMMPS under Hertz contacts (:func:`write_packing`, :func:`run_packing`);
 * :mod:`~granphon.io.lammps.packing_readback`: the relaxed packing and its contact table
-  read back (:func:`read_packing`), for ``GranularCrystal.from_contacts``.
+  read back (:func:`read_packing`; all three steps: :func:`relax_with_lammps`), for
+  ``GranularCrystal.from_contacts``.
 
 ``granphon.lammps`` is the same API under its former name.  Install the optional
 extra with ``pip install "granphon[lammps]"`` (the PyPI ``lammps`` wheel with the
@@ -48,7 +49,7 @@ from .job import (
     write_lammps,
 )
 from .packing import PackingJob, run_packing, write_packing
-from .packing_readback import read_packing
+from .packing_readback import read_packing, relax_with_lammps
 from .readback import LayerSamples, read_layer_samples
 from .run import run_lammps
 from .runtime import INSTALL_HINT, lammps_available
@@ -72,4 +73,5 @@ __all__ = [
     "write_packing",
     "run_packing",
     "read_packing",
+    "relax_with_lammps",
 ]

@@ -22,9 +22,9 @@ from ase import Atoms
 
 from ...contacts import HertzMindlin
 from ...errors import GranphonError
-from .packing import BEADS, CONTACTS
+from .packing import BEADS, CONTACTS, run_packing, write_packing
 
-__all__ = ["read_packing", "read_dump"]
+__all__ = ["read_packing", "read_dump", "relax_with_lammps"]
 
 
 def read_dump(path: Path) -> tuple[np.ndarray, list[str], np.ndarray]:
@@ -134,3 +134,24 @@ def read_packing(
         "g_t": np.zeros(len(i)),
     }
     return atoms, table
+
+
+def relax_with_lammps(
+    atoms: Atoms,
+    material: HertzMindlin,
+    directory: str | Path,
+    strain: float = 1e-4,
+    ranks: int = 1,
+    **options: object,
+) -> tuple[Atoms, dict[str, np.ndarray]]:
+    """:func:`~granphon.io.lammps.packing.write_packing`, :func:`run_packing` and
+    :func:`read_packing` in one call: the packing compressed by ``strain`` (relative) and
+    relaxed in LAMMPS on ``ranks`` MPI ranks, and its contact table (``options`` go to
+    ``write_packing``: ``max_iterations``, ``force_tolerance``, ``timestep`` in s).
+
+    ``GranularCrystal.from_contacts(*relax_with_lammps(atoms, material, directory))``
+    is the crystal of the relaxed packing.
+    """
+    job = write_packing(atoms, material, directory, strain, **options)
+    run_packing(job, ranks=ranks)
+    return read_packing(directory, material)
