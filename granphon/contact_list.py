@@ -17,7 +17,14 @@ from numpy.typing import ArrayLike
 
 from .contacts import ContactLaw
 from .errors import GranphonError
-from .packing import _UNIT_HINT, _check_sizes, length_scale, reduced_cell, validate_packing
+from .packing import (
+    _UNIT_HINT,
+    _check_sizes,
+    bead_mass,
+    length_scale,
+    reduced_cell,
+    validate_packing,
+)
 
 __all__ = ["Contacts", "find_contacts", "lever_arms"]
 
@@ -43,6 +50,9 @@ class Contacts:
         Stiffnesses (N/m, N m/rad).
     reverse : int array (E,)
         Index of the same contact seen from the other bead.
+    eta_n, eta_s, eta_b, eta_t : float arrays (E,)
+        Dashpots in parallel with the springs (N s/m, N m s/rad); zeros when omitted
+        (lossless).
     arm_i, arm_j : float arrays (E,)
         Lever arms (m): distances from the centres of beads ``i`` and ``j`` to the
         contact point, ``arm_i = (|D|^2 + r_i^2 - r_j^2) / (2 |D|)``, ``arm_j = |D| -
@@ -64,6 +74,10 @@ class Contacts:
     g_b: np.ndarray
     g_t: np.ndarray
     reverse: np.ndarray
+    eta_n: np.ndarray | None = None
+    eta_s: np.ndarray | None = None
+    eta_b: np.ndarray | None = None
+    eta_t: np.ndarray | None = None
     arm_i: np.ndarray | None = None
     arm_j: np.ndarray | None = None
     force: np.ndarray | None = None
@@ -74,6 +88,7 @@ class Contacts:
             if getattr(self, name) is None:
                 object.__setattr__(self, name, value)
         # read-only copies: the crystal caches its dynamical matrix from these arrays
+        fill_dashpots(self, len(self.i))
         for f in fields(self):
             object.__setattr__(self, f.name, _read_only(getattr(self, f.name)))
 
@@ -120,6 +135,14 @@ def lever_arms(length: ArrayLike, r_i: ArrayLike, r_j: ArrayLike) -> tuple[np.nd
     r_i, r_j = np.asarray(r_i, float), np.asarray(r_j, float)
     arm_i = (d**2 + r_i**2 - r_j**2) / (2.0 * d)
     return arm_i, d - arm_i
+
+
+def fill_dashpots(contacts: object, n: int) -> None:
+    """Set the dashpot fields ``eta_n, eta_s, eta_b, eta_t`` of a frozen contact list
+    that are None to zeros (n,) (lossless)."""
+    for name in DASHPOTS:
+        if getattr(contacts, name) is None:
+            object.__setattr__(contacts, name, np.zeros(n))
 
 
 def _read_only(values: ArrayLike) -> np.ndarray:
@@ -232,14 +255,17 @@ def find_contacts(
     normal = vector / np.linalg.norm(vector, axis=1, keepdims=True)
     r_i, r_j = radius[ii], radius[jj]
     k_n, k_s, g_b, g_t = _law_stiffness(contact, r_i, r_j)
+    mass = bead_mass(atoms)
+    eta = law_dashpots(contact, contact.dashpots(r_i, r_j, mass[ii], mass[jj]), len(ii))
     reverse = np.concatenate([np.arange(m, 2 * m), np.arange(m)])
     # the contact point at the contact plane (= r_i for beads that touch exactly); both
     # directions from the same numbers, so that H_ji = H_ij^T exactly
     a_i, a_j = lever_arms(np.linalg.norm(branch, axis=1), radius[i], radius[j])
     arm_i, arm_j = np.concatenate([a_i, a_j]), np.concatenate([a_j, a_i])
     return Contacts(
-        ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse, arm_i, arm_j
-    )
+        ii, jj, shift, vector, normal, r_i, r_j, k_n, k_s, g_b, g_t, reverse, *eta,
+        arm_i=arm_i, arm_j=arm_j,
+    )  # fmt: skip
 
 
 def _check_tolerance(tolerance: object) -> float:
@@ -307,3 +333,30 @@ def _law_stiffness(contact: ContactLaw, r_i: np.ndarray, r_j: np.ndarray) -> lis
             )
         out.append(arr)
     return out
+
+
+#: Names of the four dashpots of a contact (N s/m, N s/m, N m s/rad, N m s/rad).
+DASHPOTS = ("eta_n", "eta_s", "eta_b", "eta_t")
+
+
+def law_dashpots(contact: ContactLaw, values: object, n: int) -> list[np.ndarray]:
+    """The four dashpots ``values`` a law returned (:meth:`ContactLaw.dashpots`), each
+    broadcast to (n,) and checked: finite and ``>= 0``."""
+    law = type(contact).__name__
+    try:
+        values = [np.broadcast_to(np.asarray(v, float), (n,)).copy() for v in values]
+    except (TypeError, ValueError):
+        values = []
+    if len(values) != 4:
+        raise GranphonError(
+            f"{law}.dashpots must return four real values (eta_n, eta_s in N s/m, eta_b, eta_t "
+            "in N m s/rad), one or one per contact"
+        )
+    for name, arr in zip(DASHPOTS, values, strict=True):
+        if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+            bad = float(arr[~np.isfinite(arr) | (arr < 0)][0])
+            raise GranphonError(
+                f"{law}.dashpots returned {name} = {bad!r}: every dashpot must be finite and "
+                ">= 0 (N s/m or N m s/rad); fix the contact law"
+            )
+    return values

@@ -373,3 +373,15 @@ def test_contact_title_refuses_a_table_crystal():
     atoms, t = _fcc_table()
     with pytest.raises(gp.GranphonError, match="contact table"):
         contact_title("fcc", gp.GranularCrystal.from_contacts(atoms, t).contact)
+
+
+def test_layer_blocks_of_a_prestressed_table_crystal_are_its_own():
+    """granphon.layers (transfer matrices) rebuilds per-contact blocks: with lever arms
+    and prestress they must be the crystal's, leaving no spurious wall on-site part."""
+    from granphon.layers import _bead_blocks
+
+    atoms, t, _ = compressed_packing(1e-2, 3e-3, 1e-3)
+    crystal = gp.GranularCrystal.from_contacts(atoms, t)
+    H_ii, H_ij, walls = _bead_blocks(crystal, damping=False)
+    np.testing.assert_array_equal(H_ij, crystal.offsite)
+    assert np.abs(walls).max() < 1e-12 * np.abs(crystal.onsite).max()

@@ -117,6 +117,20 @@ class ConstitutiveTensors:
         strain to a bead's net force (internal strain).
     diameter : float
         Mean bead diameter, m (a length scale for reports).
+    C_antisym : ndarray (3, 3, 3, 3) or None
+        Antisymmetric (in ``ij``) part of ``d sigma_ij / d eps_kl`` (Pa): the torque a
+        strain exerts through a strain-spin coupling.  None for the paper's (affine)
+        tensors, which drop it (eq. ``eqC2``); set by ``relaxed=True``
+        (:func:`granphon.continuum.relaxed.relaxed_tensors`).
+    C_classical : ndarray (3, 3, 3, 3) or None
+        Stiffness (Pa) of the classical model when it differs from ``C``: with
+        ``relaxed=True`` the spin is condensed too (``C - L K^-1 L``, a Cauchy medium).
+        None: the classical model uses ``C``.
+    relaxed : bool
+        True if the internal relaxation of the cell is included (C, C_raw, M; static).
+    spin_relaxed : bool
+        True if ``Q`` also includes the relaxation at the spin frequency (exact ``k^2``
+        curvature of the rotational branches; :mod:`granphon.continuum.spin_relaxation`).
     """
 
     C: np.ndarray
@@ -139,6 +153,10 @@ class ConstitutiveTensors:
     k_scale: float = 1.0
     g_scale: float = 1.0
     per_bead: dict = field(default_factory=dict, repr=False)
+    C_antisym: np.ndarray | None = field(default=None, repr=False)
+    C_classical: np.ndarray | None = field(default=None, repr=False)
+    relaxed: bool = False
+    spin_relaxed: bool = False
 
     def voigt(self, order: str = "paper") -> np.ndarray:
         """Voigt 6x6 of the symmetrised ``C`` (Pa); ``order`` ``"paper"`` or ``"standard"``."""
@@ -177,7 +195,7 @@ def _sums(b, K, G, eps):
     return out
 
 
-def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
+def tensors(crystal: GranularCrystal, relaxed: bool = False) -> ConstitutiveTensors:
     """Constitutive tensors of a :class:`~granphon.GranularCrystal` by the defining
     lattice sums (paper, eqs. ``eqC``, ``eqC2``, ``eqM``, ``eqP``, ``eqQtensorFCC``,
     ``eqStensorFCC`` and the unlabelled D, E, F, N, R, T of Sec. V).
@@ -186,11 +204,20 @@ def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
     cell), divided by ``2 * crystal.volume``.  ``rho = sum m / V_cell`` (kg/m^3) and
     ``J = sum I / V_cell`` (kg/m).
 
+    With ``relaxed=True`` the internal relaxation of a multi-bead cell (Born's method of
+    long waves) is included in ``C``, ``C_raw`` and ``M`` (and ``C_antisym``,
+    ``C_classical``), and where well defined in ``Q`` at the spin frequency, see
+    :mod:`granphon.continuum.relaxed`: then the long-wave sound speeds of every model
+    equal the lattice's (and, with ``spin_relaxed``, the curvature of the rotational
+    branches).  For one bead per cell (FCC, BCC, SC) it changes nothing.
+
     Raises
     ------
     GranphonError
         If the crystal has no contacts (its continuum limit is undefined).
     """
+    if not isinstance(relaxed, (bool, np.bool_)):
+        raise GranphonError(f"relaxed must be True or False, got {relaxed!r}")
     c = getattr(crystal, "contacts", None)
     if c is None or len(c) == 0:
         raise GranphonError(
@@ -233,7 +260,7 @@ def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
     gmax = float(max(np.max(np.abs(c.g_b)), np.max(np.abs(c.g_t))))
     mass = float(np.sum(crystal.mass))
     inertia = float(np.sum(crystal.inertia))
-    return ConstitutiveTensors(
+    affine = ConstitutiveTensors(
         C=C,
         C_raw=C_raw,
         D=s["D"] / V,
@@ -255,6 +282,11 @@ def tensors(crystal: GranularCrystal) -> ConstitutiveTensors:
         g_scale=max(gmax, kmax * a**2),
         per_bead=per_bead,
     )
+    if not relaxed:
+        return affine
+    from .relaxed import relaxed_tensors
+
+    return relaxed_tensors(affine, crystal)
 
 
 def central_symmetry_report(t: ConstitutiveTensors, rtol: float = 1e-10) -> dict:
