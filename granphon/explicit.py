@@ -20,6 +20,10 @@ key         shape       meaning
 ``g_t``     (C,)        twisting stiffness, N m/rad (optional, default 0, >= 0)
 ``force``   (C,)        compressive normal force, N (optional, default 0;
                         > 0 pushes the beads apart, < 0 is tension)
+``eta_n``,  (C,)        dashpots in parallel with the springs (optional,
+``eta_s``,              default 0, >= 0; N s/m for ``eta_n, eta_s``, N m s/rad
+``eta_b``,              for ``eta_b, eta_t``; :mod:`granphon.damping`)
+``eta_t``
 ==========  ==========  =====================================================
 
 Other keys (``"overlap"``, ...) are ignored.  :func:`explicit_contacts` checks the
@@ -57,6 +61,7 @@ GAP_TOLERANCE = 0.05
 REQUIRED = ("i", "j", "shift", "k_n", "k_s")
 
 _STIFFNESS = (("k_n", "N/m"), ("k_s", "N/m"), ("g_b", "N m/rad"), ("g_t", "N m/rad"))
+_DASHPOTS = (("eta_n", "N s/m"), ("eta_s", "N s/m"), ("eta_b", "N m s/rad"), ("eta_t", "N m s/rad"))
 
 
 def _column(table: Mapping, name: str, shape: tuple, default: float | None = None) -> np.ndarray:
@@ -145,8 +150,8 @@ def _check_once(i: np.ndarray, j: np.ndarray, shift: np.ndarray) -> None:
 
 
 def _check_stiffness(values: dict[str, np.ndarray]) -> None:
-    """``k_n > 0``; ``k_s, g_b, g_t >= 0``."""
-    for name, unit in _STIFFNESS:
+    """``k_n > 0``; ``k_s, g_b, g_t`` and the dashpots ``>= 0``."""
+    for name, unit in _STIFFNESS + _DASHPOTS:
         arr = values[name]
         bad = arr <= 0 if name == "k_n" else arr < 0
         if np.any(bad):
@@ -229,7 +234,7 @@ def explicit_contacts(
     _check_once(i, j, shift)
     stiff = {
         name: _column(table, name, (C,), None if name in REQUIRED else 0.0)
-        for name, _ in _STIFFNESS
+        for name, _ in _STIFFNESS + _DASHPOTS
     }
     _check_stiffness(stiff)
     force = _column(table, "force", (C,), 0.0) if prestress else np.zeros(C)

@@ -23,7 +23,8 @@ def table_of(crystal, force=None):
     """The undirected contact table (Interface 1) of a crystal's own contacts."""
     c = crystal.contacts
     keep = np.arange(len(c)) < c.reverse
-    t = {name: getattr(c, name)[keep] for name in ("i", "j", "shift", "k_n", "k_s", "g_b", "g_t")}
+    names = ("i", "j", "shift", "k_n", "k_s", "g_b", "g_t", "eta_n", "eta_s", "eta_b", "eta_t")
+    t = {name: getattr(c, name)[keep] for name in names}
     if force is not None:
         t["force"] = force
     return t
@@ -43,6 +44,9 @@ LAW_CRYSTALS = {
     "fcc": lambda: gp.paper_crystal(rel=0.1),
     "hcp": lambda: gp.GranularCrystal(gp.hcp(A, RHO), gp.paper.paper_contact(1e-3, 2e-3)),
     "rock-salt-hertz": lambda: gp.GranularCrystal(rock_salt(), HERTZ),
+    "fcc-damped": lambda: gp.GranularCrystal(
+        gp.fcc(A, RHO), gp.LinearContact(2e5, 1.7e5, 1e-3, 2e-3, 0.5, 0.3, 1e-7, 2e-7)
+    ),
 }
 
 
@@ -54,6 +58,9 @@ def test_from_contacts_reproduces_the_law_crystal(name):
     scale = np.abs(law.onsite).max()
     np.testing.assert_allclose(explicit.onsite, law.onsite, rtol=0, atol=1e-12 * scale)
     np.testing.assert_allclose(explicit.offsite, law.offsite, rtol=0, atol=1e-12 * scale)
+    for name in ("damping_onsite", "damping_offsite"):
+        ref = getattr(law, name)
+        np.testing.assert_allclose(getattr(explicit, name), ref, atol=1e-12 * np.abs(ref).max())
     k = np.random.default_rng(3).normal(size=(6, 3)) * np.pi / A
     w = law.omega(k)
     np.testing.assert_allclose(explicit.omega(k), w, rtol=0, atol=1e-12 * w.max())
@@ -279,6 +286,7 @@ BAD_TABLES = {
     "duplicate-reversed": (_duplicate_reversed, "same contact"),
     "k_n-zero": (lambda: _fcc_table(k_n=np.zeros(6)), "positive"),
     "k_s-negative": (lambda: _fcc_table(k_s=-np.ones(6)), "non-negative"),
+    "eta-negative": (lambda: _fcc_table(eta_t=-np.ones(6)), "eta_t .* non-negative"),
     "far-apart": (_far_apart, "do not touch"),
 }
 
