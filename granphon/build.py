@@ -29,6 +29,7 @@ from .packing import (
     make_packing,
     validate_packing,
 )
+from .polydisperse import polydisperse
 from .spacegroup import SymmetryReport, symmetry
 from .spacegroup import species as _species  # noqa: F401 - old private name, kept for users
 
@@ -50,6 +51,7 @@ __all__ = [
     "monolayer",
     "chain",
     "slab",
+    "polydisperse",
 ]
 
 
