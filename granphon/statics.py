@@ -49,7 +49,8 @@ from scipy.optimize import brentq
 from .contacts import HertzMindlin
 from .errors import GranphonError, check_positive
 from .hertz_network import Network, contact_state, make_network, strain_matrix
-from .minimise import NeighbourCache, Problem, held_beads, kick_saddles, lbfgs, newton
+from .minimise import Problem
+from .relaxation import Outcome, equilibrate
 from .packing import validate_packing
 
 __all__ = ["Equilibrium", "relax", "pressure_for_force", "RATTLER_POLICIES", "MARGIN"]
@@ -58,10 +59,6 @@ __all__ = ["Equilibrium", "relax", "pressure_for_force", "RATTLER_POLICIES", "MA
 RATTLER_POLICIES = ("keep", "pin", "remove")
 #: Skin of the candidate contact list, in units of the mean bead diameter.
 MARGIN = 0.2
-#: Most rounds of "remove the rattlers, relax again" (``rattlers="remove"``).
-MAX_REMOVALS = 20
-#: Most rounds of "move the beads on saddles off them, minimise again".
-MAX_KICKS = 20
 
 
 @dataclass(frozen=True)
@@ -88,7 +85,12 @@ class Equilibrium:
     pressure : float or None
         The imposed pressure (Pa), or None for a fixed cell.
     balance : float
-        Largest net force on a bead that must balance, over the mean contact force.
+        Largest net force on a bead that must balance (all but the rattlers), over the
+        mean contact force.
+    dropped_force : float
+        ``rattlers="keep"``: the largest force (N) of a rattler's contact that is left
+        out of the network (a rattler squeezed in a cage narrower than itself; 0 when
+        every rattler found room).  0 otherwise.
     material : HertzMindlin
         The material the contacts were linearised with.
     """
@@ -101,6 +103,7 @@ class Equilibrium:
     pressure: float | None
     balance: float
     material: HertzMindlin
+    dropped_force: float = 0.0
 
     def crystal(self, g_b_rel: float = 0.0, g_t_rel: float = 0.0, prestress: bool = True):
         """The linearised crystal of this equilibrium (each contact with the
@@ -237,28 +240,6 @@ def _start(atoms: Atoms, material: HertzMindlin, pressure: float | None) -> Prob
     return problem
 
 
-def _minimise(problem: Problem, policy: str, progress: bool) -> tuple:
-    """Both stages.  Returns the SI variables, the beads that moved in the polish (all
-    but the pinned rattlers), the beads held at the end, and the neighbour cache."""
-    cache = NeighbourCache(problem)
-    rng = np.random.default_rng(0)
-    x = problem.start
-    for _ in range(MAX_KICKS):
-        x = lbfgs(problem, cache, x, gtol=1e-9, progress=progress)
-        kicked = kick_saddles(problem, cache, x, rng)
-        if kicked is None:
-            break
-        x = kicked
-    free = np.ones(problem.n_beads, bool)
-    if policy == "pin":
-        u, eps = problem.split(x)
-        free = held_beads(cache.get(x), u, eps)
-    x, _ = newton(problem, cache, x, free, progress=progress)
-    u, eps = problem.split(x)
-    held = held_beads(cache.get(x), u, eps, pinned=~free) & free
-    return x, free, held, cache
-
-
 def relax(
     atoms: Atoms,
     material: HertzMindlin,
@@ -298,24 +279,9 @@ def relax(
         not positive; an unknown ``rattlers``; a fixed cell where no beads overlap.
     """
     pressure = _check_inputs(atoms, material, pressure, rattlers)
-    beads = np.arange(len(atoms))
-    removed = [beads[:0]]
-    current = atoms
-    for _ in range(MAX_REMOVALS):
-        problem = _start(current, material, pressure)
-        x, free, held, cache = _minimise(problem, rattlers, progress)
-        relaxed = _relaxed_atoms(current, problem, x)
-        if rattlers != "remove" or held.all():
-            break
-        removed.append(beads[~held])
-        beads, current = beads[held], relaxed[np.flatnonzero(held)]
-    else:
-        raise GranphonError(
-            f"rattlers kept appearing after {MAX_REMOVALS} removals: the packing falls "
-            "apart; use rattlers='keep' or 'pin', or a higher pressure"
-        )
-    out = np.sort(np.concatenate(removed)) if rattlers == "remove" else beads[~held]
-    return _equilibrium(relaxed, problem, cache.get(x), x, out, beads, free, material)
+    problem = _start(atoms, material, pressure)
+    outcome = equilibrate(problem, rattlers, progress)
+    return _equilibrium(atoms, problem, outcome, material, rattlers == "remove")
 
 
 def _relaxed_atoms(atoms: Atoms, problem: Problem, x: np.ndarray) -> Atoms:
@@ -339,31 +305,48 @@ def _balance(net: Network, state, on: np.ndarray, free: np.ndarray) -> float:
     return float(np.linalg.norm(net_force[free], axis=1).max(initial=0.0) / mean)
 
 
-def _equilibrium(atoms, problem, net, x, rattlers, beads, free, material) -> Equilibrium:
+def _equilibrium(
+    atoms: Atoms, problem: Problem, outcome: Outcome, material: HertzMindlin, remove: bool
+) -> Equilibrium:
+    x, present = outcome.x, outcome.present
+    net = outcome.cache.get(x)
     u, eps = problem.split(x)
     s = contact_state(net, *net.branch(u, eps)[1:])
     on = s.overlap > 0
+    dropped = 0.0
+    if outcome.rattlers.any() and not remove:  # pinned or kept rattlers
+        loose = on & (outcome.rattlers[net.i] | outcome.rattlers[net.j])
+        if not outcome.pinned.any():  # kept: their contacts are not in the network
+            dropped = float(s.force[loose].max(initial=0.0))
+            on &= ~loose
+    relaxed = _relaxed_atoms(atoms, problem, x)
+    beads = np.flatnonzero(present) if remove else np.arange(len(atoms))
+    number = np.full(len(atoms), -1)
+    number[beads] = np.arange(len(beads))
     r_i, r_j = problem.radius[net.i[on]], problem.radius[net.j[on]]
     k_n = 2.0 * material.effective_modulus * np.sqrt(r_i * r_j / (r_i + r_j) * s.overlap[on])
     contacts = {
-        "i": net.i[on].copy(),
-        "j": net.j[on].copy(),
+        "i": number[net.i[on]],
+        "j": number[net.j[on]],
         "shift": net.shift[on].copy(),
         "overlap": s.overlap[on],
         "force": s.force[on],
         "k_n": k_n,
         "k_s": material.shear_ratio * k_n,
     }
-    volume = abs(float(np.linalg.det(np.asarray(atoms.cell))))
-    f = s.force[on]
-    tensor = np.einsum("c,ca,cb->ab", f * s.distance[on], s.normal[on], s.normal[on]) / volume
+    volume = abs(float(np.linalg.det(np.asarray(relaxed.cell))))
+    tensor = np.einsum(
+        "c,ca,cb->ab", s.force[on] * s.distance[on], s.normal[on], s.normal[on]
+    ) / volume
+    balanced = present & ~outcome.pinned
     return Equilibrium(
-        atoms=atoms,
+        atoms=relaxed[beads] if remove else relaxed,
         contacts=contacts,
         pressure_tensor=tensor,
-        rattlers=np.asarray(rattlers, int),
-        beads=np.asarray(beads, int),
+        rattlers=np.flatnonzero(outcome.rattlers),
+        beads=beads,
         pressure=problem.pressure,
-        balance=_balance(net, s, on, free),
+        balance=_balance(net, s, on, balanced),
         material=material,
+        dropped_force=dropped,
     )

@@ -1,0 +1,129 @@
+"""The relaxation procedure of :func:`granphon.statics.relax`, step by step.
+
+1. *Settle* (:func:`settle`): L-BFGS-B on every bead and the cell
+   (:func:`granphon.minimise.lbfgs`); beads left on a saddle (squeezed between opposite
+   contacts, or in a plane of contacts, :func:`granphon.rattlers.saddle_beads`) are
+   moved off it by :data:`~granphon.rattlers.KICK` overlaps and the minimisation
+   repeated, until none is left.
+2. *Rattlers out* (:func:`equilibrate`): the beads that are not held
+   (:func:`granphon.rattlers.held_beads`) leave the network (``"keep"``, ``"remove"``)
+   or are pinned where they are (``"pin"``: they keep their contacts, which push on the
+   others like walls), and the rest settles again, until every moving bead is held.
+3. *Polish*: Newton steps (:func:`granphon.minimise.newton`) on the held beads and the
+   cell, to a residual force of ``1e-12`` of the mean contact force (and step 2 again
+   if a bead lost its hold).
+4. *Rattlers back* (``"keep"``): the rattlers return and each minimises the energy of
+   its own contacts with everything else fixed (its cage): in a cage with room the
+   minimum is zero, no overlap, so the rattler carries no force and the balance of the
+   others is untouched.  A rattler squeezed in a cage narrower than itself keeps an
+   overlap; :func:`granphon.statics.relax` leaves such contacts out of the network and
+   reports their largest force (``Equilibrium.dropped_force``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import GranphonError
+from .minimise import NeighbourCache, Problem, lbfgs, newton
+from .rattlers import KICK, held_beads, saddle_beads
+
+__all__ = ["Outcome", "settle", "equilibrate", "MAX_ROUNDS"]
+
+#: Most rounds of "take the rattlers out, settle again".
+MAX_ROUNDS = 20
+#: Most rounds of "kick the beads on saddles, settle again" (first settling, and when
+#: the rattlers are put back; once after each removal of rattlers).
+KICKS = 3
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """SI variables of the equilibrium, the beads in the network (``present``), the
+    pinned ones, the rattlers (not held) and the cache of candidate contacts."""
+
+    x: np.ndarray
+    present: np.ndarray
+    pinned: np.ndarray
+    rattlers: np.ndarray
+    cache: NeighbourCache
+
+
+def settle(
+    problem: Problem,
+    cache: NeighbourCache,
+    x: np.ndarray,
+    free: np.ndarray,
+    rng: np.random.Generator,
+    progress: bool = False,
+    cell: bool = True,
+    gtol: float = 1e-9,
+    kicks: int = 0,
+) -> np.ndarray:
+    """L-BFGS-B on the ``free`` beads (and the cell if ``cell``), kicking beads off
+    saddles up to ``kicks`` times."""
+    for _ in range(kicks + 1):
+        x = lbfgs(problem, cache, x, free, cell=cell, gtol=gtol, progress=progress)
+        u, eps = problem.split(x)
+        net = cache.get(x)
+        loose = free & ~held_beads(net, u, eps, pinned=~free & cache.present)
+        saddle, direction = saddle_beads(net, u, eps, loose)
+        if not saddle.any():
+            return x
+        sign = rng.choice([-1.0, 1.0], int(saddle.sum()))
+        moves = x[: 3 * problem.n_beads].reshape(-1, 3)
+        moves[saddle] += KICK * problem.length * sign[:, None] * direction[saddle]
+    return x
+
+
+def equilibrate(problem: Problem, policy: str, progress: bool = False) -> Outcome:
+    """Steps 1-4 of the module docstring for the rattler policy ``policy``."""
+    n = problem.n_beads
+    cache = NeighbourCache(problem)
+    rng = np.random.default_rng(0)
+    present, pinned = np.ones(n, bool), np.zeros(n, bool)
+    x = settle(problem, cache, problem.start, present, rng, progress, kicks=KICKS)
+    for _ in range(MAX_ROUNDS):
+        u, eps = problem.split(x)
+        out = present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
+        if not out.any():
+            x, _ = newton(problem, cache, x, present & ~pinned, progress=progress)
+            u, eps = problem.split(x)
+            out = present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
+            if not out.any():
+                break
+        if policy == "pin":
+            pinned |= out
+        else:
+            present &= ~out
+            cache.select(present)
+        if not (present & ~pinned).any():
+            raise GranphonError(
+                "the packing does not hold together: every bead became a rattler (too few "
+                "compressed contacts to hold any bead); raise the pressure, compress the "
+                "cell, or lower the size spread"
+            )
+        x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=KICKS)
+    rattlers = pinned if policy == "pin" else ~present
+    if policy == "keep" and rattlers.any():
+        x = _place_rattlers(problem, cache, x, rattlers, rng, progress)
+        present = np.ones(n, bool)
+    cache.select(present)
+    return Outcome(x, present, pinned, rattlers, cache)
+
+
+def _place_rattlers(
+    problem: Problem,
+    cache: NeighbourCache,
+    x: np.ndarray,
+    rattlers: np.ndarray,
+    rng: np.random.Generator,
+    progress: bool,
+) -> np.ndarray:
+    """Step 4: the rattlers minimise the energy of their own contacts, everything else
+    fixed (kicked off saddles: squeezed between two opposite neighbours a rattler
+    slides out sideways)."""
+    cache.select(np.ones(problem.n_beads, bool), focus=rattlers)
+    return settle(problem, cache, x, rattlers, rng, progress, cell=False, gtol=1e-12, kicks=KICKS)
