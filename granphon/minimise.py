@@ -232,8 +232,8 @@ def newton(
     progress: bool = False,
 ) -> tuple[np.ndarray, float]:
     """Newton steps on the ``free`` beads (bool (n,)) and the cell, until the residual
-    (:func:`residual`) is below ``tol`` or has not decreased for three steps.  Returns the SI variables
-    and the last residual."""
+    (:func:`residual`) is below ``tol`` or has not decreased for three steps.  Returns
+    the SI variables and the last residual."""
     s = problem.scale
     res = residual(problem, cache.get(x), x, free)
     stalled = 0

@@ -109,11 +109,11 @@ def candidate_pairs(
         )
     image_pos, owner, image = _padded(frac, cell, reach)
     inside = frac @ cell
-    found = cKDTree(inside).sparse_distance_matrix(
-        cKDTree(image_pos), reach, output_type="ndarray"
-    )
+    found = cKDTree(inside).sparse_distance_matrix(cKDTree(image_pos), reach, output_type="ndarray")
     i, p, dist = found["i"], found["j"], found["v"]
     j = owner[p]
     shift = (image[p] - wrap[j] + wrap[i]).astype(int)
-    keep = (dist < radius[i] + radius[j] + margin) & ((i < j) | ((i == j) & _positive_shifts(shift)))
+    keep = (dist < radius[i] + radius[j] + margin) & (
+        (i < j) | ((i == j) & _positive_shifts(shift))
+    )
     return Pairs(i[keep].astype(np.intp), j[keep].astype(np.intp), shift[keep])

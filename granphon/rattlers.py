@@ -42,7 +42,9 @@ def contact_blocks(net: Network, u: np.ndarray, eps: np.ndarray | None) -> tuple
     return net.i[on], net.j[on], A.reshape(-1, 9)
 
 
-def bead_blocks(n_beads: int, i, j, A, use) -> tuple[np.ndarray, np.ndarray]:
+def bead_blocks(
+    n_beads: int, i: np.ndarray, j: np.ndarray, A: np.ndarray, use: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Each bead's own stiffness (n, 3, 3) in N/m from the contacts ``use`` (bool (C,))
     of :func:`contact_blocks`, and how many they are per bead."""
     i, j, A = i[use], j[use], A[use]
@@ -65,7 +67,7 @@ def held_beads(
     pinned = np.zeros(net.n_beads, bool) if pinned is None else pinned
     held = np.ones(net.n_beads, bool)
     while True:
-        local, count = bead_blocks(net.n_beads, i, j, A, held[i] & held[j] & (i != j))
+        local, count = bead_blocks(net.n_beads, i, j, A, held[i] & held[j])
         w = np.linalg.eigvalsh(local)
         now = held & (((count >= 4) & (w[:, 0] > 1e-6 * np.abs(w[:, 2]))) | pinned)
         if np.array_equal(now, held):

@@ -50,8 +50,8 @@ from .contacts import HertzMindlin
 from .errors import GranphonError, check_positive
 from .hertz_network import Network, contact_state, make_network, strain_matrix
 from .minimise import Problem
-from .relaxation import Outcome, equilibrate
 from .packing import validate_packing
+from .relaxation import Outcome, equilibrate
 
 __all__ = ["Equilibrium", "relax", "pressure_for_force", "RATTLER_POLICIES", "MARGIN"]
 
@@ -298,7 +298,10 @@ def _balance(net: Network, state, on: np.ndarray, free: np.ndarray) -> float:
     fn = state.force[on, None] * state.normal[on]
     n = net.n_beads
     net_force = np.stack(
-        [np.bincount(net.j[on], fn[:, a], n) - np.bincount(net.i[on], fn[:, a], n) for a in range(3)],
+        [
+            np.bincount(net.j[on], fn[:, a], n) - np.bincount(net.i[on], fn[:, a], n)
+            for a in range(3)
+        ],
         axis=1,
     )
     mean = state.force[on].mean() if np.any(on) else 1.0
@@ -335,9 +338,9 @@ def _equilibrium(
         "k_s": material.shear_ratio * k_n,
     }
     volume = abs(float(np.linalg.det(np.asarray(relaxed.cell))))
-    tensor = np.einsum(
-        "c,ca,cb->ab", s.force[on] * s.distance[on], s.normal[on], s.normal[on]
-    ) / volume
+    tensor = (
+        np.einsum("c,ca,cb->ab", s.force[on] * s.distance[on], s.normal[on], s.normal[on]) / volume
+    )
     balanced = present & ~outcome.pinned
     return Equilibrium(
         atoms=relaxed[beads] if remove else relaxed,
