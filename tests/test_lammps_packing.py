@@ -179,3 +179,38 @@ def test_unconverged_lammps_relaxation_warns(tmp_path):
     with pytest.warns(gp.GranphonWarning, match="raise max_iterations"):
         job = run_packing(job)
     assert job.converged is False and job.iterations == 3
+
+
+@needs_lammps
+def test_lammps_relaxation_agrees_with_granphon_statics(tmp_path):
+    """The same polydisperse packing, compressed by the same strain, relaxed by LAMMPS's
+    FIRE and by granphon.statics.relax (L-BFGS + Newton) at that fixed cell: the same
+    contacts with the same forces, and crystals with the same bands."""
+    from granphon.statics import relax as granphon_relax
+
+    strain = 1e-3
+    atoms = cubic_fcc(2, spread=1e-3, seed=5)  # spread = overlap: some contacts open
+    job, relaxed, table = relax(tmp_path, atoms, strain)
+    assert len(table["i"]) < 6 * len(atoms)
+    compressed = atoms.copy()
+    compressed.set_cell(atoms.cell * (1 - strain), scale_atoms=True)
+    eq = granphon_relax(compressed, GLASS)
+
+    def keyed(atoms, t):
+        """Each directed contact by its beads and branch vector (shifts depend on how
+        each code wraps the positions into the cell)."""
+        D = np.round(branch_vectors(atoms, t) / A, 3)
+        out = {}
+        for i, j, d, f in zip(t["i"], t["j"], D, t["force"], strict=True):
+            out[(int(i), int(j), *d)] = out[(int(j), int(i), *(-d))] = f
+        return out
+
+    ours, theirs = keyed(eq.atoms, eq.contacts), keyed(relaxed, table)
+    assert ours.keys() == theirs.keys()
+    mean = np.mean(list(ours.values()))
+    diff = max(abs(ours[k] - theirs[k]) for k in ours)
+    assert diff < 1e-8 * mean  # LAMMPS stops at 1e-9 of the nominal force per component
+    k = np.array([[0.3, 0.1, 0.0], [0.2, -0.4, 0.5]]) * np.pi / A
+    w_statics = crystal(eq.atoms, eq.contacts).omega(k)
+    w_lammps = crystal(relaxed, table).omega(k)
+    np.testing.assert_allclose(w_lammps, w_statics, rtol=1e-9)
