@@ -1,7 +1,7 @@
 """Rattlers: beads that the contact network does not hold.
 
 A bead is *held* when it has at least four compressed contacts with held (or pinned)
-beads and their stiffness on it,
+beads and their stiffness on it::
 
     K_b = sum_c k_c n_c n_c - (f_c / |D_c|) (1 - n_c n_c),
 
