@@ -5,7 +5,7 @@
    contacts, or in a plane of contacts, :func:`granphon.rattlers.saddle_beads`) are
    moved off it by :data:`~granphon.rattlers.KICK` overlaps and the minimisation
    repeated, until none is left.
-2. *Rattlers out* (:func:`equilibrate`): the beads that are not held
+2. *Rattlers out* (:func:`~granphon.relaxation.equilibrate`): the beads that are not held
    (:func:`granphon.rattlers.held_beads`) leave the network (``"keep"``, ``"remove"``)
    or are pinned where they are (``"pin"``: they keep their contacts, which push on the
    others like walls), and the rest settles again, until every moving bead is held.
