@@ -21,6 +21,8 @@ contact point lies at ``r_i n`` from bead ``i`` and
 * relative rotation ``theta = w_j - w_i``,
 * force on ``i``: ``F = K delta``; torque on ``i``: ``G theta + r_i n x F``.
 
+(``r_i``, ``r_j``: the lever arms, radii for beads that just touch; with overlap,
+:func:`granphon.contact_list.lever_arms`; the prestress: :mod:`granphon.prestress`.)
 For equal beads (``r_i = r_j = a/2``, branch vector ``D = a n``) this is exactly the
 paper's law with ``delta = u_j - u_i + 1/2 D x (w_i + w_j)``.  The law derives from
 the contact energy ``1/2 delta.K.delta + 1/2 theta.G.theta``, so the 12x12 contact
@@ -415,7 +417,8 @@ def contact_blocks(
     normal : array_like, shape (E, 3)
         Unit normals from bead ``i`` to bead ``j``.
     r_i, r_j : array_like, shape (E,)
-        Radii (m) of the two beads.
+        Lever arms (m) to the contact point: the radii for beads that just touch
+        (:func:`granphon.contact_list.lever_arms` with overlap).
     k_n, k_s, g_b, g_t : array_like, shape (E,)
         Normal, sliding (N/m), rolling and twisting (N m/rad) stiffness, as in
         :func:`contact_matrices`.

@@ -100,7 +100,7 @@ def damping_blocks(
         ``i`` is ``-(C_ii q_i' + C_ij q_j')``.  Both zero when lossless.
     """
     c = contacts
-    C_ii, C_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.eta_n, c.eta_s, c.eta_b, c.eta_t)
+    C_ii, C_ij = contact_blocks(c.normal, c.arm_i, c.arm_j, c.eta_n, c.eta_s, c.eta_b, c.eta_t)
     onsite = np.zeros((n_beads, 6, 6))
     np.add.at(onsite, c.i, C_ii)
     np.add.at(onsite, wall_contacts.bead, wall_damping_blocks(wall_contacts))

@@ -37,6 +37,7 @@ from numpy.typing import ArrayLike
 
 from .contacts import contact_blocks
 from .errors import GranphonError
+from .prestress import contact_force_constants
 from .simulate.supercell import _as_direction, _stacking
 
 if TYPE_CHECKING:
@@ -175,10 +176,10 @@ def _bead_blocks(crystal: GranularCrystal, damping: bool):
     """Per directed contact ``H_ii, H_ij`` and the walls' on-site blocks (n, 6, 6)."""
     c = crystal.contacts
     if damping:  # the dashpots' blocks (granphon.damping): same kinematics as the springs
-        H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.eta_n, c.eta_s, c.eta_b, c.eta_t)
+        H_ii, H_ij = contact_blocks(c.normal, c.arm_i, c.arm_j, c.eta_n, c.eta_s, c.eta_b, c.eta_t)
         onsite = crystal.damping_onsite
-    else:
-        H_ii, H_ij = contact_blocks(c.normal, c.r_i, c.r_j, c.k_n, c.k_s, c.g_b, c.g_t)
+    else:  # the crystal's own blocks: lever arms and prestress (granphon.prestress)
+        H_ii, H_ij = contact_force_constants(c)
         onsite = crystal.onsite
     walls = np.array(onsite, float)
     np.add.at(walls, c.i, -H_ii)
