@@ -226,15 +226,18 @@ def hessian(
     vals = [diag, -flat, -M.transpose(0, 2, 1).reshape(-1, 9)]
     if eps is not None:
         g = -f[:, None] * n
-        BX = np.einsum("kab,cb->cka", STRAIN_BASIS, X)  # (C, 6, 3): B_k X
-        cross = np.einsum("ba,cbd,ckd->cka", F, A, BX)  # F^T A B_k X
-        cross = cross + np.einsum("kab,cb->cka", STRAIN_BASIS, g)  # + B_k g
+        BX = np.tensordot(X, STRAIN_BASIS, axes=([1], [2]))  # (C, 6, 3): B_k X
+        FtA = np.matmul(F.T, A)  # (C, 3, 3)
+        cross = np.matmul(BX, FtA.transpose(0, 2, 1))  # F^T A B_k X
+        cross += np.tensordot(g, STRAIN_BASIS, axes=([1], [2]))  # + B_k g
         ue = np.zeros((nb, 6, 3))
         for kk in range(6):
             for aa in range(3):
                 col = cross[:, kk, aa]
                 ue[:, kk, aa] = np.bincount(j, col, nb) - np.bincount(i, col, nb)
-        ee = np.einsum("cka,cab,clb->kl", BX, A, BX) + pressure * _volume_hessian(eps, net.volume)
+        ABX = np.matmul(BX, A)  # (C, 6, 3); A symmetric
+        ee = np.tensordot(ABX, BX, axes=([0, 2], [0, 2]))
+        ee = ee + pressure * _volume_hessian(eps, net.volume)
         kk, aa = np.divmod(np.arange(18), 3)
         r_ue = 3 * beads[:, None] + aa  # (nb, 18)
         c_ue = np.broadcast_to(3 * nb + kk, r_ue.shape)

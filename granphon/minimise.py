@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import minimize
-from scipy.sparse.linalg import LinearOperator, cg, spsolve
+from scipy.sparse.linalg import cg, spsolve
 from tqdm.auto import tqdm
 
 from .hertz_network import (
@@ -254,7 +254,7 @@ def newton(
         H = H + _loose_correction(problem, H, free & ~held)
         fun = _objective(problem, cache, x, dof)
         h0, g = fun(x[dof] / s[dof])
-        step = -_solve(H[dof][:, dof], g)
+        step = -_solve(H[dof][:, dof], g, rtol=min(1e-3, 1e-2 * res))
         x, new = _line_search(problem, fun, cache, x, dof, step, (h0, g), free, res)
         bar.update(1)
         stalled = stalled + 1 if new >= res else 0
@@ -265,13 +265,22 @@ def newton(
     return x, res
 
 
-def _solve(H: sp.csr_matrix, rhs: np.ndarray) -> np.ndarray:
-    """``H^-1 rhs``: direct for small systems, Jacobi-preconditioned CG for large ones."""
+def _solve(H: sp.csr_matrix, rhs: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
+    """``H^-1 rhs``: direct for small systems, conjugate gradients to relative residual
+    ``rtol`` with a block-Jacobi preconditioner (the inverse 3x3 block of each bead, the
+    strain's 6x6 block) for large ones."""
     if H.shape[0] <= DIRECT_MAX:
         return spsolve(H.tocsc(), rhs)
-    d = H.diagonal()
-    pre = LinearOperator(H.shape, matvec=lambda v: v / d)
-    out, _ = cg(H, rhs, M=pre, rtol=1e-12, maxiter=20000)
+    n = H.shape[0]
+    m = n - n % 3 if n % 3 == 0 else n - 6  # bead rows; the 6 strain rows follow
+    idx = np.arange(m).reshape(-1, 3)
+    blocks = np.asarray(H[np.repeat(idx, 3, axis=1).ravel(), np.tile(idx, 3).ravel()])
+    inv = np.linalg.inv(blocks.reshape(-1, 3, 3) + 1e-300 * np.eye(3))
+    nb = m // 3
+    bead_part = sp.bsr_matrix((inv, np.arange(nb), np.arange(nb + 1)), shape=(m, m))
+    tail = sp.csr_matrix(np.linalg.inv(H[m:, m:].toarray()) if m < n else (0, 0))
+    pre = sp.block_diag([bead_part, tail], format="csr")
+    out, _ = cg(H, rhs, M=pre, rtol=rtol, maxiter=20000)
     return out
 
 
