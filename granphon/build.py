@@ -8,7 +8,8 @@ For compatibility this module also re-exports the packing helpers
 (:func:`make_packing`, :func:`validate_packing`, :func:`bead_mass`,
 :func:`bead_inertia`, :func:`length_scale`, homed in :mod:`granphon.packing`) and
 the symmetry report (:func:`symmetry`, :class:`SymmetryReport`, homed in
-:mod:`granphon.spacegroup`).
+:mod:`granphon.spacegroup`), and :func:`polydisperse` (per-bead diameters of a given
+spread, homed in :mod:`granphon.polydisperse`).
 """
 
 from __future__ import annotations

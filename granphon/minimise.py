@@ -47,7 +47,7 @@ __all__ = ["Problem", "NeighbourCache", "lbfgs", "newton", "residual"]
 #: that is not held counts as free: the Newton step does not move the bead along it.
 LOOSE = 1e-4
 #: Number of variables above which the Newton step uses conjugate gradients.
-DIRECT_MAX = 60000
+DIRECT_MAX = 2000
 
 
 @dataclass

@@ -1,10 +1,7 @@
 """Rattlers: beads that the contact network does not hold.
 
 A bead is *held* when it has at least four compressed contacts with held (or pinned)
-beads and their stiffness on it,
-
-    K_b = sum_c k_c n_c n_c - (f_c / |D_c|) (1 - n_c n_c),
-
+beads and their stiffness on it, ``K_b = sum_c k_c n_c n_c - (f_c / |D_c|) (1 - n_c n_c)``,
 is positive definite (smallest eigenvalue above ``1e-6`` of the largest).  Four is
 ``d + 1`` in 3D: frictionless normal forces ``f > 0`` balance only if the normals do not
 all lie in one half-space, which needs at least four of them.  Two opposite contacts,
