@@ -5,7 +5,7 @@
    contacts, or in a plane of contacts, :func:`granphon.rattlers.saddle_beads`) are
    moved off it by :data:`~granphon.rattlers.KICK` overlaps and the minimisation
    repeated, until none is left.
-2. *Rattlers out* (:func:`equilibrate`): the beads that are not held
+2. *Rattlers out* (:func:`relax_network`): the beads that are not held
    (:func:`granphon.rattlers.held_beads`) leave the network (``"keep"``, ``"remove"``)
    or are pinned where they are (``"pin"``: they keep their contacts, which push on the
    others like walls), and the rest settles again, until every moving bead is held.
@@ -30,7 +30,7 @@ from .errors import GranphonError
 from .minimise import NeighbourCache, Problem, lbfgs, newton
 from .rattlers import KICK, held_beads, saddle_beads
 
-__all__ = ["Outcome", "settle", "equilibrate", "MAX_ROUNDS"]
+__all__ = ["Outcome", "settle", "relax_network", "MAX_ROUNDS"]
 
 #: Most rounds of "take the rattlers out, settle again".
 MAX_ROUNDS = 20
@@ -78,7 +78,7 @@ def settle(
     return x
 
 
-def equilibrate(problem: Problem, policy: str, progress: bool = False) -> Outcome:
+def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outcome:
     """Steps 1-4 of the module docstring for the rattler policy ``policy``."""
     n = problem.n_beads
     cache = NeighbourCache(problem)

@@ -51,7 +51,7 @@ from .errors import GranphonError, check_positive
 from .hertz_network import Network, contact_state, make_network, strain_matrix
 from .minimise import Problem
 from .packing import validate_packing
-from .relaxation import Outcome, equilibrate
+from .relaxation import Outcome, relax_network
 
 __all__ = ["Equilibrium", "relax", "pressure_for_force", "RATTLER_POLICIES", "MARGIN"]
 
@@ -280,7 +280,7 @@ def relax(
     """
     pressure = _check_inputs(atoms, material, pressure, rattlers)
     problem = _start(atoms, material, pressure)
-    outcome = equilibrate(problem, rattlers, progress)
+    outcome = relax_network(problem, rattlers, progress)
     return _equilibrium(atoms, problem, outcome, material, rattlers == "remove")
 
 
