@@ -232,7 +232,7 @@ def newton(
     progress: bool = False,
 ) -> tuple[np.ndarray, float]:
     """Newton steps on the ``free`` beads (bool (n,)) and the cell, until the residual
-    (:func:`residual`) is below ``tol`` or has not decreased for three steps.  Returns
+    (:func:`residual`) is below ``tol`` or has not decreased for two steps.  Returns
     the SI variables and the last residual."""
     s = problem.scale
     res = residual(problem, cache.get(x), x, free)
@@ -259,7 +259,7 @@ def newton(
         bar.update(1)
         stalled = stalled + 1 if new >= res else 0
         res = new
-        if stalled >= 3:
+        if stalled >= 2:
             break
     bar.close()
     return x, res

@@ -105,7 +105,7 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
                 "compressed contacts to hold any bead); raise the pressure, compress the "
                 "cell, or lower the size spread"
             )
-        x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=1)
+        x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=0)
     rattlers = pinned if policy == "pin" else ~present
     if policy == "keep" and rattlers.any():
         x = _place_rattlers(problem, cache, x, rattlers, rng, progress)
