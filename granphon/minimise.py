@@ -309,19 +309,32 @@ def _line_search(problem, fun, cache, x, dof, step, start, free, res):
     """``x + alpha step`` (scaled ``step`` on ``dof``), alpha halved from 1 to 1/64:
     while the predicted enthalpy decrease is resolvable (above ``1e-10`` of the
     enthalpy), the first that lowers it (Armijo); below, the first that lowers the
-    residual force.  Else the trial of least residual."""
+    residual force.  After a full step alpha = 3/2 is tried too and taken if it lowers
+    the residual further: a contact that
+    is opening (overlap to zero, force ``~ delta^(3/2)``) loses two thirds of its
+    overlap per Newton step, and all of it with the step times 3/2.  Else the trial of
+    least residual."""
     h0, g = start
     s = problem.scale[dof]
     slope = float(g @ step)
     energy = -slope > 1e-10 * (abs(h0) + 1.0)
     best = (np.inf, x)
-    for alpha in 2.0 ** -np.arange(7):
+
+    def trial_at(alpha: float) -> tuple[float, np.ndarray]:
         trial = x.copy()
         trial[dof] += alpha * step * s
-        new = residual(problem, cache.get(trial), trial, free)
-        if energy and fun(trial[dof] / s)[0] <= h0 + 1e-4 * alpha * slope:
-            return trial, new
-        if not energy and new < res:
+        return residual(problem, cache.get(trial), trial, free), trial
+
+    def armijo(trial: np.ndarray, alpha: float) -> bool:
+        return fun(trial[dof] / s)[0] <= h0 + 1e-4 * alpha * slope
+
+    for alpha in 2.0 ** -np.arange(7):
+        new, trial = trial_at(alpha)
+        if armijo(trial, alpha) if energy else new < res:
+            if alpha == 1.0:
+                longer, further = trial_at(1.5)
+                if longer < new and (not energy or armijo(further, 1.5)):
+                    return further, longer
             return trial, new
         best = min(best, (new, trial), key=lambda t: t[0])
     return best[1], best[0]
