@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import minimize
-from scipy.sparse.linalg import LinearOperator, cg, spsolve
+from scipy.sparse.linalg import cg, spsolve
 from tqdm.auto import tqdm
 
 from .hertz_network import (
@@ -47,7 +47,7 @@ __all__ = ["Problem", "NeighbourCache", "lbfgs", "newton", "residual"]
 #: that is not held counts as free: the Newton step does not move the bead along it.
 LOOSE = 1e-4
 #: Number of variables above which the Newton step uses conjugate gradients.
-DIRECT_MAX = 60000
+DIRECT_MAX = 2000
 
 
 @dataclass
@@ -232,7 +232,7 @@ def newton(
     progress: bool = False,
 ) -> tuple[np.ndarray, float]:
     """Newton steps on the ``free`` beads (bool (n,)) and the cell, until the residual
-    (:func:`residual`) is below ``tol`` or has not decreased for three steps.  Returns
+    (:func:`residual`) is below ``tol`` or has not decreased for two steps.  Returns
     the SI variables and the last residual."""
     s = problem.scale
     res = residual(problem, cache.get(x), x, free)
@@ -254,24 +254,33 @@ def newton(
         H = H + _loose_correction(problem, H, free & ~held)
         fun = _objective(problem, cache, x, dof)
         h0, g = fun(x[dof] / s[dof])
-        step = -_solve(H[dof][:, dof], g)
+        step = -_solve(H[dof][:, dof], g, rtol=min(1e-3, 1e-2 * res))
         x, new = _line_search(problem, fun, cache, x, dof, step, (h0, g), free, res)
         bar.update(1)
         stalled = stalled + 1 if new >= res else 0
         res = new
-        if stalled >= 3:
+        if stalled >= 2:
             break
     bar.close()
     return x, res
 
 
-def _solve(H: sp.csr_matrix, rhs: np.ndarray) -> np.ndarray:
-    """``H^-1 rhs``: direct for small systems, Jacobi-preconditioned CG for large ones."""
+def _solve(H: sp.csr_matrix, rhs: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
+    """``H^-1 rhs``: direct for small systems, conjugate gradients to relative residual
+    ``rtol`` with a block-Jacobi preconditioner (the inverse 3x3 block of each bead, the
+    strain's 6x6 block) for large ones."""
     if H.shape[0] <= DIRECT_MAX:
         return spsolve(H.tocsc(), rhs)
-    d = H.diagonal()
-    pre = LinearOperator(H.shape, matvec=lambda v: v / d)
-    out, _ = cg(H, rhs, M=pre, rtol=1e-12, maxiter=20000)
+    n = H.shape[0]
+    m = n - n % 3 if n % 3 == 0 else n - 6  # bead rows; the 6 strain rows follow
+    idx = np.arange(m).reshape(-1, 3)
+    blocks = np.asarray(H[np.repeat(idx, 3, axis=1).ravel(), np.tile(idx, 3).ravel()])
+    inv = np.linalg.inv(blocks.reshape(-1, 3, 3) + 1e-300 * np.eye(3))
+    nb = m // 3
+    bead_part = sp.bsr_matrix((inv, np.arange(nb), np.arange(nb + 1)), shape=(m, m))
+    tail = sp.csr_matrix(np.linalg.inv(H[m:, m:].toarray()) if m < n else (0, 0))
+    pre = sp.block_diag([bead_part, tail], format="csr")
+    out, _ = cg(H, rhs, M=pre, rtol=rtol, maxiter=20000)
     return out
 
 
@@ -300,19 +309,32 @@ def _line_search(problem, fun, cache, x, dof, step, start, free, res):
     """``x + alpha step`` (scaled ``step`` on ``dof``), alpha halved from 1 to 1/64:
     while the predicted enthalpy decrease is resolvable (above ``1e-10`` of the
     enthalpy), the first that lowers it (Armijo); below, the first that lowers the
-    residual force.  Else the trial of least residual."""
+    residual force.  After a full step alpha = 3/2 is tried too and taken if it lowers
+    the residual further: a contact that
+    is opening (overlap to zero, force ``~ delta^(3/2)``) loses two thirds of its
+    overlap per Newton step, and all of it with the step times 3/2.  Else the trial of
+    least residual."""
     h0, g = start
     s = problem.scale[dof]
     slope = float(g @ step)
     energy = -slope > 1e-10 * (abs(h0) + 1.0)
     best = (np.inf, x)
-    for alpha in 2.0 ** -np.arange(7):
+
+    def trial_at(alpha: float) -> tuple[float, np.ndarray]:
         trial = x.copy()
         trial[dof] += alpha * step * s
-        new = residual(problem, cache.get(trial), trial, free)
-        if energy and fun(trial[dof] / s)[0] <= h0 + 1e-4 * alpha * slope:
-            return trial, new
-        if not energy and new < res:
+        return residual(problem, cache.get(trial), trial, free), trial
+
+    def armijo(trial: np.ndarray, alpha: float) -> bool:
+        return fun(trial[dof] / s)[0] <= h0 + 1e-4 * alpha * slope
+
+    for alpha in 2.0 ** -np.arange(7):
+        new, trial = trial_at(alpha)
+        if armijo(trial, alpha) if energy else new < res:
+            if alpha == 1.0:
+                longer, further = trial_at(1.5)
+                if longer < new and (not energy or armijo(further, 1.5)):
+                    return further, longer
             return trial, new
         best = min(best, (new, trial), key=lambda t: t[0])
     return best[1], best[0]
