@@ -135,7 +135,7 @@ def find_contacts(
         overlapping by more than the tolerance; a bead with no contact; a contact law
         whose stiffnesses are not finite, not of the radii's shape or a ``k_n <= 0``.
     """
-    from ase.neighborlist import neighbor_list
+    from .neighbours import neighbour_pairs
 
     validate_packing(atoms)
     tolerance = _check_tolerance(tolerance)
@@ -152,7 +152,7 @@ def find_contacts(
         pbc=atoms.pbc,
     )
     cutoffs = radius / scale * (1.0 + tolerance)
-    i, j, dist, S = neighbor_list("ijdS", scaled, cutoffs, self_interaction=False)
+    i, j, dist, S = neighbour_pairs(scaled, cutoffs)  # ASE's neighbor_list for small cells
     S = S @ op
     dist = dist * scale
     contact_dist = radius[i] + radius[j]
