@@ -27,6 +27,7 @@ frequencies, where :func:`granphon.sparse.lowest_modes` is the tool.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -52,7 +53,7 @@ def jackson_kernel(n_moments: int) -> np.ndarray:
     return ((N - n) * np.cos(q * n) + np.sin(q * n) / np.tan(q)) / N
 
 
-def chebyshev_moments(apply, probes: np.ndarray, n_moments: int) -> np.ndarray:
+def chebyshev_moments(apply: Callable, probes: np.ndarray, n_moments: int) -> np.ndarray:
     """``<r|T_n(X)|r>`` for each probe column ``r`` of ``probes`` (dim, R) and
     ``n < n_moments``, shape (n_moments, R), by the doubling recursion (about
     ``n_moments / 2`` products ``apply(V) = X @ V``, ``X`` with spectrum in [-1, 1])."""
@@ -136,7 +137,7 @@ def kpm_density_of_states(
     n_moments: int = 256,
     n_probes: int = 16,
     seed: int | None = 0,
-    matrix=None,
+    matrix: object | None = None,
 ) -> KPMDensity:
     """The DOS of a (large) crystal at Gamma by the stochastic KPM (module docstring).
 

@@ -8,7 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 from ase import Atoms
-from conftest import A, RHO
+from conftest import RHO, A
 
 import granphon
 from granphon import GranphonError, GranularCrystal
