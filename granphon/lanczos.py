@@ -30,7 +30,10 @@ import numpy as np
 
 from .errors import GranphonError, check_int
 
-__all__ = ["LanczosMeasure", "lanczos_measure"]
+__all__ = ["LanczosMeasure", "lanczos_measure", "BLOCK"]
+
+#: Probes per sparse product in :func:`lanczos_measure`.
+BLOCK = 8
 
 
 @dataclass
@@ -67,10 +70,14 @@ def _apply(matrix, block: np.ndarray) -> np.ndarray:
 
 
 def lanczos_measure(
-    matrix: object, probes: np.ndarray, steps: int, progress: bool = False
+    matrix: object,
+    probes: np.ndarray,
+    steps: int,
+    progress: bool = False,
+    block: int = BLOCK,
 ) -> LanczosMeasure:
-    """``steps`` Lanczos steps for every probe column, advanced together (module
-    docstring).
+    """``steps`` Lanczos steps for every probe column, advanced together in blocks of
+    ``block`` probes (module docstring).
 
     Parameters
     ----------
@@ -82,38 +89,61 @@ def lanczos_measure(
         Number of Lanczos steps ``m`` (Ritz values per probe).
     progress : bool
         Show a tqdm bar over the steps.
+    block : int
+        Probes per sparse product (memory: three (dim, block) arrays; 8 complex probes,
+        16 real columns, is where a CSR product is fastest per column).
 
     Returns
     -------
     LanczosMeasure
     """
     steps = check_int("steps", steps, minimum=1)
+    block = check_int("block", block, minimum=1)
+    probes = np.asarray(probes)
+    if probes.ndim != 2:
+        raise GranphonError("probes must be a (dim, P) block of finite, non-zero columns")
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=steps * probes.shape[1], desc="Lanczos", unit="probe-step")
+    alpha, beta = [], []
+    try:
+        for start in range(0, probes.shape[1], block):
+            a, b = _recursion(matrix, probes[:, start : start + block], steps, bar)
+            alpha.append(a)
+            beta.append(b)
+    finally:
+        if bar is not None:
+            bar.close()
+    return _gauss_quadrature(np.concatenate(alpha), np.concatenate(beta)[:, :-1])
+
+
+def _recursion(matrix, probes: np.ndarray, steps: int, bar) -> tuple[np.ndarray, np.ndarray]:
+    """The Lanczos coefficients (P, steps) of one block of probes."""
     V = np.array(probes, dtype=complex if np.iscomplexobj(probes) else float)
     norm = np.linalg.norm(V, axis=0)
-    if V.ndim != 2 or np.any(norm == 0) or not np.all(np.isfinite(norm)):
+    if np.any(norm == 0) or not np.all(np.isfinite(norm)):
         raise GranphonError("probes must be a (dim, P) block of finite, non-zero columns")
     V /= norm
     P = V.shape[1]
     alpha, beta = np.zeros((P, steps)), np.zeros((P, steps))
     previous = np.zeros_like(V)
-    scale = 0.0  # |D p| of the first step: the size of the spectrum the probes see
+    scale = np.zeros(P)  # |D p| of the first step: the size of the spectrum each probe sees
     live = np.ones(P, bool)
-    loop = range(steps)
-    if progress:
-        from tqdm.auto import tqdm
-
-        loop = tqdm(loop, desc="Lanczos", unit="step")
-    for n in loop:
+    for n in range(steps):
         W = _apply(matrix, V)
         if n == 0:
-            scale = float(np.linalg.norm(W, axis=0).max())
+            scale = np.linalg.norm(W, axis=0)
         alpha[:, n] = np.real(np.einsum("ij,ij->j", V.conj(), W)) * live
         W -= V * alpha[:, n] + previous * (beta[:, n - 1] if n else 0.0)
         b = np.linalg.norm(W, axis=0)
         live &= b > 1e-10 * scale
         beta[:, n] = np.where(live, b, 0.0)
         previous, V = V, W / np.where(live, b, 1.0) * live
-    return _gauss_quadrature(alpha, beta[:, :-1])
+        if bar is not None:
+            bar.update(P)
+    return alpha, beta
 
 
 def _gauss_quadrature(alpha: np.ndarray, beta: np.ndarray) -> LanczosMeasure:

@@ -3,10 +3,11 @@
 For a supercell of 10^4-10^5 beads the dense ``D(k)`` of
 :class:`granphon.dynamics.DynamicalMatrix` (``(6n)^2`` entries) does not fit in memory;
 it has only ``1 + z`` non-zero 6x6 blocks per block row (``z`` contacts per bead).
-:func:`sparse_dynamical_matrix` builds it as a block-sparse (BSR, 6x6 blocks)
-``scipy.sparse`` matrix, vectorised over contacts, from the crystal's force-constant
-blocks (``onsite``, ``offsite``, ``contacts``) with exactly the mass scaling and phase
-convention of :meth:`DynamicalMatrix.matrix` (module :mod:`granphon.dynamics`):
+:func:`sparse_dynamical_matrix` builds it as a ``scipy.sparse`` matrix (assembled as
+BSR with 6x6 blocks, returned as CSR by default), vectorised over contacts, from the
+crystal's force-constant blocks (``onsite``, ``offsite``, ``contacts``) with exactly the
+mass scaling and phase convention of :meth:`DynamicalMatrix.matrix`
+(:mod:`granphon.dynamics`):
 
     D_ab(k) = (M_a M_b)^(-1/2) [ delta_ab H_onsite(a) + sum_{e: a -> b} H_ij(e) exp(i k.b_e) ]
 
@@ -46,7 +47,9 @@ def _scaled_blocks(crystal: GranularCrystal) -> tuple[np.ndarray, np.ndarray]:
     return onsite, offsite
 
 
-def sparse_dynamical_matrix(crystal: GranularCrystal, k: ArrayLike | None = None) -> sp.bsr_array:
+def sparse_dynamical_matrix(
+    crystal: GranularCrystal, k: ArrayLike | None = None, format: str = "csr"
+) -> sp.sparray:
     """The mass-scaled dynamical matrix ``D(k)`` of a crystal as a block-sparse matrix.
 
     Equal (to round-off) to the dense :meth:`GranularCrystal.dynamical_matrix` at the
@@ -59,11 +62,14 @@ def sparse_dynamical_matrix(crystal: GranularCrystal, k: ArrayLike | None = None
         Any crystal (a supercell of 10^5 beads is fine).
     k : array_like, shape (3,), optional
         One Cartesian wave vector in rad/m; default 0 (Gamma).
+    format : {"csr", "bsr"}
+        ``"csr"`` (default; its products with blocks of vectors are 2-3 times faster than
+        BSR's in scipy) or ``"bsr"`` (6x6 blocks, less index memory).
 
     Returns
     -------
-    scipy.sparse.bsr_array, shape (6n, 6n)
-        In (rad/s)^2 with 6x6 blocks; real symmetric (float) at ``k = 0``, complex
+    scipy.sparse.csr_array or bsr_array, shape (6n, 6n)
+        In (rad/s)^2; real symmetric (float) at ``k = 0``, complex
         Hermitian otherwise.  DOF order ``(u_x, u_y, u_z, w_x, w_y, w_z)`` per bead.
 
     Raises
@@ -71,6 +77,8 @@ def sparse_dynamical_matrix(crystal: GranularCrystal, k: ArrayLike | None = None
     GranphonError
         ``k`` not a single finite 3-vector, or out of the periodic directions.
     """
+    if format not in ("csr", "bsr"):
+        raise GranphonError(f"unknown sparse format {format!r}: use 'csr' or 'bsr'")
     n = crystal.n_beads
     onsite, offsite = _scaled_blocks(crystal)
     c = crystal.contacts
@@ -98,7 +106,8 @@ def sparse_dynamical_matrix(crystal: GranularCrystal, k: ArrayLike | None = None
     key = key[first]
     indptr = np.searchsorted(key // n, np.arange(n + 1)).astype(np.int64)
     indices = (key % n).astype(np.int64)
-    return sp.bsr_array((blocks, indices, indptr), shape=(6 * n, 6 * n))
+    out = sp.bsr_array((blocks, indices, indptr), shape=(6 * n, 6 * n))
+    return out.tocsr() if format == "csr" else out
 
 
 def spectral_bounds(matrix: sp.sparray) -> tuple[float, float]:
@@ -160,7 +169,7 @@ def lowest_modes(
     from scipy.sparse.linalg import eigsh
 
     n_modes = check_int("n_modes", n_modes, minimum=1)
-    D = sp.csc_matrix(sparse_dynamical_matrix(crystal, k))
+    D = sparse_dynamical_matrix(crystal, k).tocsc()
     at_gamma = k is None or not np.any(np.asarray(k, float))
     drop = 3 if (at_gamma and not translations and crystal.dimension == 3) else 0
     want = n_modes + drop

@@ -49,7 +49,9 @@ def test_sparse_matrix_equals_the_dense_one(crystals, name):
         scale = np.abs(dense).max()
         assert np.abs(sparse - dense).max() <= 1e-12 * scale
     gamma = sparse_dynamical_matrix(crystal)
-    assert gamma.dtype == float and gamma.blocksize == (6, 6)
+    assert gamma.dtype == float and gamma.format == "csr"
+    blocks = sparse_dynamical_matrix(crystal, format="bsr")
+    assert blocks.blocksize == (6, 6) and abs(blocks - gamma).max() == 0
     assert abs(gamma - gamma.T).max() <= 1e-14 * abs(gamma).max()
 
 
