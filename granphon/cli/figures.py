@@ -31,6 +31,11 @@ class Command:
             help="skip the time-domain simulation maps (the slow part)",
         )
         parser.add_argument(
+            "--no-disorder",
+            action="store_true",
+            help="skip the disorder study (S(k, omega) of polydisperse supercells, ~2 min)",
+        )
+        parser.add_argument(
             "--force",
             action="store_true",
             help="accepted for compatibility: existing figures are always overwritten",
@@ -48,7 +53,12 @@ class Command:
             raise GranphonError(
                 f"--out {args.out!r} {what}: give an existing directory (mkdir -p {args.out})"
             )
-        paths = make_all(args.out, force=args.force, simulation=not args.no_simulation)
+        paths = make_all(
+            args.out,
+            force=args.force,
+            simulation=not args.no_simulation,
+            disorder=False if args.no_disorder else None,
+        )
         for p in paths:
             print(f"wrote {p}")
         return 0

@@ -7,6 +7,7 @@ import os
 from ..io.output import check_output_paths
 from .boundaries import BOUNDARY_FIGURES, boundary_figures
 from .continuum import CONTINUUM_FIGURES, make_figures
+from .disorder import DISORDER_FIGURES, DISORDER_SUMMARY, disorder_figures
 from .paper import (
     DISCRETE_FIGURES,
     HERTZ_FIGURE,
@@ -21,7 +22,11 @@ __all__ = ["make_all"]
 
 
 def make_all(
-    outdir: str | os.PathLike, force: bool = False, simulation: bool = True, progress: bool = True
+    outdir: str | os.PathLike,
+    force: bool = False,
+    simulation: bool = True,
+    progress: bool = True,
+    disorder: bool | None = None,
 ) -> list[str]:
     """Write every figure and ``summary.md`` into ``outdir`` (which must exist).
 
@@ -38,6 +43,9 @@ def make_all(
         docs/simulation.md (the slow part).
     progress : bool
         Show a progress bar.
+    disorder : bool, optional
+        Also make the disorder study of docs/disorder.md (S(k, omega) of polydisperse
+        supercells, about two minutes); default: with ``simulation``.
 
     Returns
     -------
@@ -47,7 +55,9 @@ def make_all(
     from tqdm.auto import tqdm
 
     sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
-    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + sims
+    disorder = simulation if disorder is None else disorder
+    disordered = (*DISORDER_FIGURES, DISORDER_SUMMARY) if disorder else ()
+    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + sims + disordered
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
@@ -57,6 +67,8 @@ def make_all(
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))
         steps.append(lambda: hertz_figure(outdir, force=force))
+    if disorder:
+        steps.append(lambda: disorder_figures(outdir, force=force))
     paths = []
     for step in tqdm(steps, desc="paper figures", disable=not progress):
         paths += step()
