@@ -26,13 +26,18 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from ase import Atoms
 from numpy.typing import ArrayLike
 
 from .contacts import ContactLaw, HertzMindlin
 from .errors import GranphonError, check_nonnegative
 from .paper import DENSITY, DIAMETER, STATIC_FORCE, paper_glass
+
+if TYPE_CHECKING:
+    from .continuum.models import ContinuumModes
 
 __all__ = [
     "AffineHertz",
@@ -80,7 +85,7 @@ class AffineHertz(ContactLaw):
         return k_n, k_s, np.full_like(k_n, self.hertz.g_b), np.full_like(k_n, self.hertz.g_t)
 
 
-def draw_diameters(atoms, spread: float, seed: int | None = 0):
+def draw_diameters(atoms: Atoms, spread: float, seed: int | None = 0) -> Atoms:
     """A copy of ``atoms`` with diameters ``a (1 + spread N(0, 1))`` (positions kept);
     :func:`granphon.build.polydisperse` when it exists."""
     spread = check_nonnegative("spread", spread)
@@ -242,7 +247,7 @@ def disorder_point(
     )
 
 
-def model_branch(modes, polarization: str) -> np.ndarray:
+def model_branch(modes: ContinuumModes, polarization: str) -> np.ndarray:
     """Per k, the frequency (rad/s) of a continuum model's branch with the most
     longitudinal (``"L"``) or transverse (``"T"``) translation (:class:`ContinuumModes`
     of k along one line; unstable branches excluded)."""
