@@ -152,10 +152,10 @@ def test_peak_analysis_reads_width_and_weight_of_a_lorentzian():
 
 
 def test_mass_disorder_broadens_and_cuts_off_the_coherent_wave(ordered):
-    """30 % mass disorder on 16 x 3 x 3 layer cells: the L peak broadens with k and the
+    """30 % mass disorder on 16 x 4 x 4 layer cells: the L peak broadens with k and the
     coherent wave dies before the zone boundary; the ordered one lives everywhere (the
-    broadening, 3e3 rad/s, is above the level spacing of these 144 beads)."""
-    atoms = granphon.fcc(A, RHO).repeat((16, 3, 3))
+    broadening, 3e3 rad/s, is above the level spacing of these 256 beads)."""
+    atoms = granphon.fcc(A, RHO).repeat((16, 4, 4))
     rng = np.random.default_rng(7)
     atoms.set_array("density", RHO * (1 + 0.3 * rng.uniform(-1, 1, len(atoms))))
     crystal = GranularCrystal(atoms, LAW)
@@ -164,7 +164,7 @@ def test_mass_disorder_broadens_and_cuts_off_the_coherent_wave(ordered):
     assert fit.width[4] > 10 * fit.width[0] > 0
     assert np.isfinite(fit.cutoff) and fit.cutoff < k[-1, 0]
     assert np.all(fit.mean_free_path[:4] > 0) and not fit.alive[-1]
-    sup = GranularCrystal(granphon.fcc(A, RHO).repeat((16, 3, 3)), LAW)
+    sup = GranularCrystal(granphon.fcc(A, RHO).repeat((16, 4, 4)), LAW)
     ordered_fit = coherent_dispersion(sup, k, "L", steps=20, broadening=3e3)
     assert np.isnan(ordered_fit.cutoff) and np.all(ordered_fit.alive)
 
