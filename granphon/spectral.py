@@ -10,7 +10,7 @@ with polarisations ``"L"`` (``e_u = k^``, longitudinal), ``"T"`` (``e_u = t^``, 
 transverse direction: ``z^ x k^`` normalised, i.e. y for k along x, or ``x^ x k^`` when k is
 near z), ``"R"`` (``e_w = k^``, the paper's rotation about k), ``"RT"`` (``e_w = k^ x t^``,
 rotation about the transverse axis coupled to T) or an explicit 3-vector ``e_u`` or
-6-vector ``(e_u, e_w)``.  Its spectral function in angular frequency is
+6-vector ``(e_u, e_w)``.  Its spectral function in angular frequency is::
 
     S(k, omega) = sum_n |<n|p>|^2 [L(omega - omega_n) + L(omega + omega_n)],
     L(x) = (eta / pi) / (x^2 + eta^2),
@@ -52,7 +52,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "POLARIZATIONS",
-    "CoherentDispersion",
     "SpectralMeasure",
     "coherent_dispersion",
     "lattice_wavevectors",
