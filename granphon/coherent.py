@@ -19,9 +19,18 @@ Lorentzian kernel of half-width ``eta``), per wave vector:
   (1/m) and the mean free path of the energy ``v_g / width`` (m).
 
 The coherent wave dies (the cut-off wavenumber) at the first k, in order of ``|k|``,
-where the wave is over-damped in the Ioffe-Regel sense, ``width >= omega / 2`` (the
-amplitude decays within a period / pi), or its coherent weight falls below 1/2.  The
-cut-off is interpolated linearly between the last living and the first dead k.
+where
+
+- the Ioffe-Regel criterion fails, ``k l < 1``: the mean free path ``l = |v_g| / width``
+  is shorter than ``1/k = lambda / 2 pi`` (for an acoustic wave, ``v_g ~ omega / k``, this
+  is ``width > omega``; an optical branch, whose ``v_g`` is small, dies as soon as it
+  broadens); ``v_g`` is the reference's (the ordered crystal's, smooth) when a
+  ``reference`` dispersion is given, else the peaks' own; a width of exactly 0 lives; or
+- the coherent weight falls below half the reference's at the same k (below 1/2 without
+  a reference): the peak has lost half of what the ordered crystal puts there (a probe
+  shared by two ordered branches, T near the TR/RT mixing, has less than 1 already).
+
+The cut-off is interpolated linearly between the last living and the first dead k.
 """
 
 from __future__ import annotations
@@ -63,6 +72,10 @@ class CoherentDispersion:
         Wavenumber where the coherent wave dies (rad/m), NaN if it lives at every k.
     broadening : float
         The kernel's half-width ``eta``, rad/s.
+    ioffe_regel : ndarray (n_k,)
+        ``k l`` (inf where the width is 0).
+    relative_weight : ndarray (n_k,)
+        ``weight`` over the reference's (or ``weight`` itself without a reference).
     """
 
     k: np.ndarray
@@ -77,11 +90,13 @@ class CoherentDispersion:
     mean_free_path: np.ndarray
     cutoff: float
     broadening: float
+    ioffe_regel: np.ndarray
+    relative_weight: np.ndarray
 
     @property
     def alive(self) -> np.ndarray:
-        """Whether each k carries a coherent wave (``width < omega / 2`` and weight >= 1/2)."""
-        return (self.width < self.omega / 2) & (self.weight >= 0.5)
+        """Whether each k carries a coherent wave (``k l >= 1`` and relative weight >= 1/2)."""
+        return (self.ioffe_regel >= 1) & (self.relative_weight >= 0.5)
 
 
 def peak_analysis(
@@ -127,6 +142,7 @@ def from_measure(
     polarization_index: int = 0,
     omega: ArrayLike | None = None,
     broadening: float | None = None,
+    reference: CoherentDispersion | None = None,
 ) -> CoherentDispersion:
     """The coherent dispersion of one polarisation of a spectral measure (the work of
     :func:`granphon.spectral.coherent_dispersion`; module docstring).
@@ -141,6 +157,9 @@ def from_measure(
         Frequency grid, rad/s (default 4000 points up to 1.05 x the highest Ritz value).
     broadening : float, optional
         Lorentzian half-width ``eta``, rad/s (default 5 grid spacings).
+    reference : CoherentDispersion, optional
+        The same probe at the same k on the ordered crystal: its group velocity and
+        weight for the cut-off criteria (module docstring).
     """
     grid = (
         np.linspace(0.0, 1.05 * measure.omega.max(), GRID_POINTS)
@@ -156,6 +175,9 @@ def from_measure(
     with np.errstate(divide="ignore", invalid="ignore"):
         attenuation = width / (2 * np.abs(v))
         mfp = np.abs(v) / width
+        v_ref = np.abs(v if reference is None else reference.group_velocity)
+        kl = np.where(width > 0, q * v_ref / width, np.inf)
+        rel = weight if reference is None else weight / reference.weight
     return CoherentDispersion(
         k=k,
         wavenumber=q,
@@ -167,22 +189,25 @@ def from_measure(
         decay_rate=width / 2,
         attenuation=attenuation,
         mean_free_path=mfp,
-        cutoff=_cutoff(q, peak, width, weight),
+        cutoff=_cutoff(q, kl, rel),
         broadening=float(eta),
+        ioffe_regel=kl,
+        relative_weight=rel,
     )
 
 
-def _cutoff(q, peak, width, weight) -> float:
+def _cutoff(q, kl, rel) -> float:
     """First |k| where the wave dies, interpolated from the last living one."""
     order = np.argsort(q)
-    q, peak, width, weight = q[order], peak[order], width[order], weight[order]
+    q, kl, rel = q[order], kl[order], rel[order]
     # margin > 0 lives: the smaller of the two criteria, each scaled to its threshold
-    margin = np.minimum(1 - 2 * width / np.maximum(peak, 1e-300), 2 * weight - 1)
-    dead = np.flatnonzero(margin <= 0)
+    with np.errstate(divide="ignore"):
+        margin = np.minimum(1 - 1 / np.nan_to_num(kl, nan=0.0), 2 * rel - 1)
+    dead = np.flatnonzero(~(margin > 0))
     if not len(dead):
         return float("nan")
     i = dead[0]
     if i == 0:
         return float(q[0])
-    f = margin[i - 1] / (margin[i - 1] - margin[i])
-    return float(q[i - 1] + f * (q[i] - q[i - 1]))
+    f = margin[i - 1] / (margin[i - 1] - margin[i]) if np.isfinite(margin[i]) else 1.0
+    return float(q[i - 1] + min(max(f, 0.0), 1.0) * (q[i] - q[i - 1]))

@@ -213,12 +213,15 @@ def disorder_point(
     broadening: float | None = None,
     method: str = "auto",
     seed: int | None = 0,
+    reference: DisorderPoint | None = None,
 ) -> DisorderPoint:
     """:class:`DisorderPoint` of :func:`disordered_fcc` (``spread``, ``cells``, ``method``,
     ``seed``): S(k, omega) along x for L, T, R with ``steps`` Lanczos steps, the coherent
     fits with a Lorentzian kernel of half-width ``broadening`` (rad/s, default 1 % of
-    the longitudinal cut-off ``sqrt(8 (k_n + k_s) / m)``), and the enhanced micropolar
-    model with the supercell's relaxed tensors."""
+    the longitudinal cut-off ``sqrt(8 (k_n + k_s) / m)``) against the ordered
+    ``reference`` point of the same ``cells`` (its group velocities and weights set the
+    cut-off criteria, :mod:`granphon.coherent`), and the enhanced micropolar model with
+    the supercell's relaxed tensors."""
     from .continuum import model
     from .continuum.models import ContinuumInstabilityWarning
     from .continuum.sound import continuum_sound_speeds
@@ -229,7 +232,14 @@ def disorder_point(
     eta = 0.01 * longitudinal_cutoff() if broadening is None else broadening
     measure = spectral_measure(crystal, k, list(STUDY_POLARIZATIONS), steps=steps)
     fits = {
-        p: coherent_dispersion(crystal, k, p, broadening=eta, measure=measure)
+        p: coherent_dispersion(
+            crystal,
+            k,
+            p,
+            broadening=eta,
+            measure=measure,
+            reference=None if reference is None else reference.fits[p],
+        )
         for p in STUDY_POLARIZATIONS
     }
     enhanced = model("enhanced", crystal, relaxed=True)

@@ -343,6 +343,7 @@ def coherent_dispersion(
     steps: int = DEFAULT_STEPS,
     matrix: object | None = None,
     measure: SpectralMeasure | None = None,
+    reference: CoherentDispersion | None = None,
 ) -> CoherentDispersion:
     """Peak frequency, width (attenuation, mean free path), coherent weight and the
     cut-off wavenumber of the coherent wave per k (:mod:`granphon.coherent`).
@@ -363,6 +364,9 @@ def coherent_dispersion(
         As :func:`spectral_measure`.
     measure : SpectralMeasure, optional
         A measure already computed for these ``k``: no new Lanczos run.
+    reference : CoherentDispersion, optional
+        The same probe on the ordered crystal at the same k: its group velocity and
+        weight set the cut-off criteria (:mod:`granphon.coherent`).
 
     Returns
     -------
@@ -381,4 +385,4 @@ def coherent_dispersion(
             if isinstance(polarization, str) and polarization in names
             else 0
         )
-    return from_measure(measure, index, omega, broadening)
+    return from_measure(measure, index, omega, broadening, reference)

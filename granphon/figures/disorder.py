@@ -131,7 +131,9 @@ def _plot_cutoff(points: Sequence[DisorderPoint], path: str) -> None:
     ax.plot([], [], "^", mfc="none", color="0.4", label="coherent up to X (no cut-off)")
     ax.set_ylim(0, 1.08)
     ax.set_ylabel("coherent cut-off k_c / k_X")
-    ax.set_title("where the coherent wave dies (width >= omega/2 or weight < 1/2)", fontsize=10)
+    ax.set_title(
+        "where the coherent wave dies (k l < 1, or weight < 1/2 of the ordered)", fontsize=10
+    )
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -239,8 +241,9 @@ def disorder_figures(
 
     names = (*DISORDER_FIGURES, DISORDER_SUMMARY)
     paths = [str(p) for p in check_output_paths([os.path.join(outdir, n) for n in names], force)]
+    ordered = disorder_point(0.0, cells, steps=steps)  # the reference of the cut-offs
     points = [
-        disorder_point(s, cells, steps=steps)
+        ordered if s == 0 else disorder_point(s, cells, steps=steps, reference=ordered)
         for s in tqdm(spreads, desc="disorder spreads", disable=not progress)
     ]
     _plot_maps(points, paths[0])
