@@ -8,7 +8,8 @@ Lorentzian kernel of half-width ``eta``), per wave vector:
   three grid points around the maximum;
 - ``width``: the intrinsic full width at half maximum (rad/s), the measured FWHM minus
   the ``2 eta`` of the kernel (the widths of a Lorentzian line convolved with the
-  Lorentzian kernel add), clipped at 0;
+  Lorentzian kernel add); widths below ``RESOLUTION = 0.5`` of ``eta`` are unresolved and
+  reported as 0;
 - ``weight``: the coherent weight, the area of the Lorentzian with the peak's height and
   measured FWHM, ``pi S_max FWHM / 2`` (1 for a single sharp mode carrying the whole
   probe; the rest of the probe's unit weight is in other peaks or the incoherent
@@ -45,6 +46,10 @@ if TYPE_CHECKING:
     from .spectral import SpectralMeasure
 
 __all__ = ["CoherentDispersion", "from_measure", "peak_analysis"]
+
+#: Intrinsic widths below this fraction of the kernel's half-width are unresolved and
+#: reported as 0 (a sharp line).
+RESOLUTION = 0.5
 
 #: Grid points of the default frequency grid.
 GRID_POINTS = 4000
@@ -127,7 +132,8 @@ def peak_analysis(
         else:
             right = omega[-1]
         fwhm[r] = right - left
-    width = np.clip(fwhm - 2 * broadening, 0.0, None)
+    width = fwhm - 2 * broadening
+    width = np.where(width < RESOLUTION * broadening, 0.0, width)  # unresolved: sharp
     weight = np.pi * height * fwhm / 2
     return peak, width, weight
 

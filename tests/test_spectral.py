@@ -161,7 +161,7 @@ def test_mass_disorder_broadens_and_cuts_off_the_coherent_wave(ordered):
     crystal = GranularCrystal(atoms, LAW)
     k = lattice_wavevectors(crystal, [1, 0, 0], 8)
     fit = coherent_dispersion(crystal, k, "L", steps=150, broadening=3e3)
-    assert fit.width[4] > 10 * fit.width[0] > 0
+    assert fit.width[4] > 10 * fit.width[0] and fit.width[4] > 0
     assert np.isfinite(fit.cutoff) and fit.cutoff < k[-1, 0]
     assert np.all(fit.mean_free_path[:4] > 0) and not fit.alive[-1]
     sup = GranularCrystal(granphon.fcc(A, RHO).repeat((16, 4, 4)), LAW)
