@@ -8,12 +8,15 @@ square layers) and linearises the contacts at the paper's mean contact force:
   Hertz network under the isotropic pressure :data:`PAPER_PRESSURE` whose 12 contacts
   per bead carry ``F_N^0 = 2 mN`` on average, ``statics.relax(...).crystal()`` (contacts
   opening and closing, prestress);
-* ``"affine"``: the beads stay on the lattice and each contact's overlap is the ordered
-  crystal's ``delta_0 = 14.6 nm`` plus the diameter mismatch, ``delta = delta_0 + r_i + r_j
-  - a``; its Hertz force ``F(delta)`` gives ``k_n = (6 F E*^2 R*)^(1/3)`` and ``k_s``
-  (:class:`AffineHertz`).  The forces do not balance (no relaxation), contacts with
-  ``delta <= 0`` are open (a stiffness floor of 1e-4 ``k_n`` keeps the matrix regular).
-  It is the first iterate of the relaxation and brackets its effect.
+* ``"affine"`` (also where the relaxed packing falls apart, ``"affine: no
+  equilibrium"``: at the paper's pressure every bead of a lattice packing with spread
+  >= 1e-4 becomes a rattler): the beads stay on the lattice and each contact's overlap
+  is the ordered crystal's ``delta_0 = 14.6 nm`` plus the diameter mismatch,
+  ``delta = delta_0 + r_i + r_j - a``; its Hertz force ``F(delta)`` gives
+  ``k_n = (6 F E*^2 R*)^(1/3)`` and ``k_s`` (:class:`AffineHertz`).  The forces do not
+  balance (no relaxation), contacts with ``delta <= 0`` are open (a stiffness floor of
+  1e-4 ``k_n`` keeps the matrix regular).  It is the first iterate of the relaxation
+  and brackets its effect.
 
 With the paper's beads a spread of ``1e-5`` changes overlaps by about their own size
 (``delta_0 / a = 7.3e-6``), so contacts open from there on.
@@ -132,6 +135,7 @@ def disordered_fcc(
     if method not in ("auto", "relaxed", "affine"):
         raise GranphonError(f"unknown method {method!r}: use 'auto', 'relaxed' or 'affine'")
     law = paper_glass()
+    how = "affine"
     if method in ("auto", "relaxed"):
         try:
             from .statics import relax
@@ -142,9 +146,14 @@ def disordered_fcc(
                     "method='affine'"
                 ) from None
         else:
-            return relax(atoms, law, PAPER_PRESSURE).crystal(), "relaxed"
+            try:
+                return relax(atoms, law, PAPER_PRESSURE).crystal(), "relaxed"
+            except GranphonError as err:
+                if method == "relaxed" or "does not hold together" not in str(err):
+                    raise
+                how = "affine: no equilibrium"  # the lattice packing falls apart
     tolerance = min(0.4, max(1e-3, 8 * spread))
-    return GranularCrystal(atoms, AffineHertz(law, DIAMETER), tolerance=tolerance), "affine"
+    return GranularCrystal(atoms, AffineHertz(law, DIAMETER), tolerance=tolerance), how
 
 
 def longwave_fit(wavenumber: ArrayLike, omega: ArrayLike, points: int = 4) -> tuple[float, float]:
@@ -159,8 +168,8 @@ def longwave_fit(wavenumber: ArrayLike, omega: ArrayLike, points: int = 4) -> tu
     return float(c), float(cb / c)
 
 
-#: The spreads of the paper's question (docs/disorder.md).
-SPREADS = (0.0, 1e-6, 1e-5, 1e-4, 1e-3)
+#: The spreads of the paper's question (docs/disorder.md), and 3e-5 where contacts open.
+SPREADS = (0.0, 1e-6, 1e-5, 3e-5, 1e-4, 1e-3)
 
 #: The probe polarisations of the study.
 STUDY_POLARIZATIONS = ("L", "T", "R")
@@ -242,16 +251,21 @@ def disorder_point(
         )
         for p in STUDY_POLARIZATIONS
     }
-    enhanced = model("enhanced", crystal, relaxed=True)
-    with warnings.catch_warnings():  # unstable branches are kept, signed (model_omega)
-        warnings.simplefilter("ignore", ContinuumInstabilityWarning)
-        modes = enhanced.modes(k)
-    model_omega = modes.omega
     q = k[:, 0]
     longwave = {p: longwave_fit(q, fits[p].omega) for p in ("L", "T")}
-    for p in ("L", "T"):
-        longwave[f"model {p}"] = longwave_fit(q, model_branch(modes, p))
-    speeds = continuum_sound_speeds(enhanced, (1.0, 0.0, 0.0))
+    try:
+        enhanced = model("enhanced", crystal, relaxed=True)
+        with warnings.catch_warnings():  # unstable branches are kept, signed (model_omega)
+            warnings.simplefilter("ignore", ContinuumInstabilityWarning)
+            modes = enhanced.modes(k)
+    except GranphonError:  # e.g. a singular cell (rattlers): no relaxed tensors
+        model_omega, speeds = np.full((len(k), 6), np.nan), np.full(3, np.nan)
+        longwave.update({"model L": (np.nan, np.nan), "model T": (np.nan, np.nan)})
+    else:
+        model_omega = modes.omega
+        for p in ("L", "T"):
+            longwave[f"model {p}"] = longwave_fit(q, model_branch(modes, p))
+        speeds = continuum_sound_speeds(enhanced, (1.0, 0.0, 0.0))
     return DisorderPoint(
         spread, how, crystal.n_beads, k, measure, fits, model_omega, speeds, longwave
     )

@@ -72,8 +72,9 @@ def lattice_wavevectors(
 ) -> np.ndarray:
     """The first ``count`` non-zero wave vectors along ``direction`` that lie on the
     crystal's (supercell's) reciprocal lattice, ``k_m = m g`` with ``g`` the shortest such
-    vector, rad/m, shape (count, 3).  For the paper's FCC supercell of ``Nx`` layer cells
-    along x, ``g = 2 pi sqrt2 / (Nx a)`` along x.
+    vector, rad/m, shape (count, 3).  On a relaxed (slightly strained) cell ``g`` is the
+    reciprocal lattice vector within 1e-3 (relative) of ``direction``.  For the paper's
+    FCC supercell of ``Nx`` layer cells along x, ``g = 2 pi sqrt2 / (Nx a)`` along x.
 
     Raises
     ------
@@ -85,13 +86,15 @@ def lattice_wavevectors(
     if d.shape != (3,) or not np.any(d):
         raise GranphonError(f"direction must be one non-zero 3-vector, got {direction!r}")
     d = d / np.linalg.norm(d)
-    c = crystal.cell[crystal.pbc] @ d  # k.a_i = t c_i must be 2 pi x integer
+    B = crystal.reciprocal_cell  # rows, rad/m (zero rows for free directions)
+    c = d @ np.linalg.pinv(B)  # d = c @ B: reciprocal-lattice coordinates of d
     big = np.abs(c).max()
     ratio = c / big
     for q in range(1, max_denominator + 1):
-        if np.allclose(ratio * q, np.round(ratio * q), atol=1e-9 * q):
-            g = 2 * np.pi * q / big
-            return np.arange(1, count + 1)[:, None] * g * d
+        n = np.round(ratio * q)
+        if np.allclose(ratio * q, n, atol=1e-3 * q):  # a (relaxed, strained) cell: ~d
+            g = n @ B
+            return np.arange(1, count + 1)[:, None] * g
     raise GranphonError(
         f"no reciprocal lattice vector of this cell along {direction!r} (up to "
         f"{max_denominator} cells): choose a lattice direction"

@@ -45,7 +45,7 @@ def test_wavevectors_of_the_supercell_along_x(ordered):
     _, sup = ordered
     k = lattice_wavevectors(sup, [1, 0, 0], 4)
     np.testing.assert_allclose(k[:, 0], np.arange(1, 5) * 2 * np.pi * np.sqrt(2) / (8 * A))
-    assert np.all(k[:, 1:] == 0)
+    assert np.abs(k[:, 1:]).max() < 1e-12 * k[0, 0]
 
 
 @pytest.mark.parametrize("direction", [(1, 0, 0), (0, 1, 1)])
