@@ -6,7 +6,8 @@ square layers) and linearises the contacts at the paper's mean contact force:
 
 * ``"relaxed"`` (when :mod:`granphon.statics` exists): the static equilibrium of the
   Hertz network under the isotropic pressure :data:`PAPER_PRESSURE` whose 12 contacts
-  per bead carry ``F_N^0 = 2 mN`` on average, ``statics.relax(...).crystal()`` (contacts
+  per bead carry ``F_N^0 = 2 mN`` on average, rattlers removed,
+  ``statics.relax(..., rattlers="remove").crystal()`` (contacts
   opening and closing, prestress);
 * ``"affine"`` (also where the relaxed packing falls apart, ``"affine: no
   equilibrium"``: at the paper's pressure every bead of a lattice packing with spread
@@ -147,7 +148,8 @@ def disordered_fcc(
                 ) from None
         else:
             try:
-                return relax(atoms, law, PAPER_PRESSURE).crystal(), "relaxed"
+                eq = relax(atoms, law, PAPER_PRESSURE, rattlers="remove")
+                return eq.crystal(), "relaxed"
             except GranphonError as err:
                 if method == "relaxed" or "does not hold together" not in str(err):
                     raise

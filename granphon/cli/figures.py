@@ -33,7 +33,7 @@ class Command:
         parser.add_argument(
             "--no-disorder",
             action="store_true",
-            help="skip the disorder study (S(k, omega) of polydisperse supercells, ~2 min)",
+            help="skip the disorder study (S(k, omega) of polydisperse supercells, ~4 min)",
         )
         parser.add_argument(
             "--force",

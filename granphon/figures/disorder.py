@@ -2,7 +2,7 @@
 packings (issue 11, docs/disorder.md)?
 
 * ``disorder_sk_maps.png`` -- S(k, omega) of L, T and R plane-wave probes along x on a
-  polydisperse supercell of the paper's FCC at spreads 0, 1e-6, 1e-5, 1e-4, 1e-3, with
+  polydisperse supercell of the paper's FCC at spreads 0, 1e-6, 1e-5, 3e-5, 1e-4, 1e-3, with
   the ordered crystal's bands (white) and the enhanced micropolar model with the
   supercell's relaxed tensors (cyan dashed) overlaid;
 * ``disorder_cutoff.png`` -- the coherent cut-off wavenumber versus spread for L, T, R;
@@ -11,7 +11,7 @@ packings (issue 11, docs/disorder.md)?
 * ``disorder_summary.md`` -- the numbers behind them.
 
 The supercell (default 64 x 4 x 4 layer cells, 1024 beads) and the Lanczos steps are
-arguments: ``granphon figures`` uses the defaults (about two minutes on one core).
+arguments: ``granphon figures`` uses the defaults (about four minutes on one core).
 """
 
 from __future__ import annotations

@@ -45,7 +45,7 @@ def make_all(
         Show a progress bar.
     disorder : bool, optional
         Also make the disorder study of docs/disorder.md (S(k, omega) of polydisperse
-        supercells, about two minutes); default: with ``simulation``.
+        supercells, about four minutes); default: with ``simulation``.
 
     Returns
     -------
