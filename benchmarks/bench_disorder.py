@@ -5,8 +5,8 @@ along x times a square-ish cross section, diameters spread by ``--spread`` (rela
 standard deviation), then, timed stage by stage:
 
 * packing: the polydisperse diameters;
-* relax: ``granphon.statics.relax`` at the paper's mean contact force and its
-  ``.crystal()`` when granphon.statics exists, else the unrelaxed
+* relax: ``granphon.statics.relax`` at the paper's mean contact force (rattlers
+  removed) and its ``.crystal()`` when granphon.statics exists, else the unrelaxed
   ``GranularCrystal(atoms, HertzMindlin)`` (per-contact stiffness from the radii);
 * matrix: the sparse Gamma-point dynamical matrix (CSR);
 * S(k, omega): 32 wave vectors along x (up to the zone boundary X) x 3 polarisations
@@ -66,8 +66,8 @@ def relaxed_crystal(atoms):
         from granphon.statics import relax
     except ImportError:
         return gp.GranularCrystal(atoms, law, tolerance=1e-2), "unrelaxed (no granphon.statics)"
-    eq = relax(atoms, law, PAPER_PRESSURE)
-    return eq.crystal(), "statics.relax"
+    eq = relax(atoms, law, PAPER_PRESSURE, rattlers="remove")
+    return eq.crystal(), f"statics.relax, {len(eq.rattlers)} rattlers removed"
 
 
 def cross_section(beads: int) -> tuple[int, int]:
@@ -110,7 +110,7 @@ def main():
     parser.add_argument("--beads", type=int, nargs="+", default=[10_000, 100_000])
     parser.add_argument("--nk", type=int, default=32)
     parser.add_argument("--steps", type=int, default=200)
-    parser.add_argument("--spread", type=float, default=1e-4)
+    parser.add_argument("--spread", type=float, default=1e-5)
     args = parser.parse_args()
 
     small = gp.GranularCrystal(gp.fcc(DIAMETER, DENSITY).repeat((6, 6, 6)), paper_glass())
