@@ -7,6 +7,7 @@ import os
 from ..io.output import check_output_paths
 from .boundaries import BOUNDARY_FIGURES, boundary_figures
 from .continuum import CONTINUUM_FIGURES, make_figures
+from .disorder import DISORDER_FIGURES, DISORDER_SUMMARY, disorder_figures
 from .losses import LOSS_FIGURES, loss_figures
 from .paper import (
     DISCRETE_FIGURES,
@@ -24,7 +25,11 @@ __all__ = ["make_all"]
 
 
 def make_all(
-    outdir: str | os.PathLike, force: bool = False, simulation: bool = True, progress: bool = True
+    outdir: str | os.PathLike,
+    force: bool = False,
+    simulation: bool = True,
+    progress: bool = True,
+    disorder: bool | None = None,
 ) -> list[str]:
     """Write every figure and ``summary.md`` into ``outdir`` (which must exist).
 
@@ -41,6 +46,9 @@ def make_all(
         docs/simulation.md (the slow part).
     progress : bool
         Show a progress bar.
+    disorder : bool, optional
+        Also make the disorder study of docs/disorder.md (S(k, omega) of polydisperse
+        supercells, about four minutes); default: with ``simulation``.
 
     Returns
     -------
@@ -53,7 +61,9 @@ def make_all(
     groups = (DISCRETE_FIGURES, CONTINUUM_FIGURES, BOUNDARY_FIGURES, LOSS_FIGURES)
     groups += (SUBSTRATE_FIGURES,)
     groups += (TRANSMISSION_FIGURES,)
-    names = tuple(name for group in groups for name in group) + tuple(sims)
+    disorder = simulation if disorder is None else disorder
+    disordered = (*DISORDER_FIGURES, DISORDER_SUMMARY) if disorder else ()
+    names = tuple(name for group in groups for name in group) + tuple(sims) + disordered
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
@@ -66,6 +76,8 @@ def make_all(
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))
         steps.append(lambda: hertz_figure(outdir, force=force))
+    if disorder:
+        steps.append(lambda: disorder_figures(outdir, force=force))
     paths = []
     for step in tqdm(steps, desc="paper figures", disable=not progress):
         paths += step()
