@@ -23,7 +23,8 @@ def table_of(crystal, force=None):
     """The undirected contact table (Interface 1) of a crystal's own contacts."""
     c = crystal.contacts
     keep = np.arange(len(c)) < c.reverse
-    t = {name: getattr(c, name)[keep] for name in ("i", "j", "shift", "k_n", "k_s", "g_b", "g_t")}
+    names = ("i", "j", "shift", "k_n", "k_s", "g_b", "g_t", "eta_n", "eta_s", "eta_b", "eta_t")
+    t = {name: getattr(c, name)[keep] for name in names}
     if force is not None:
         t["force"] = force
     return t
@@ -43,6 +44,9 @@ LAW_CRYSTALS = {
     "fcc": lambda: gp.paper_crystal(rel=0.1),
     "hcp": lambda: gp.GranularCrystal(gp.hcp(A, RHO), gp.paper.paper_contact(1e-3, 2e-3)),
     "rock-salt-hertz": lambda: gp.GranularCrystal(rock_salt(), HERTZ),
+    "fcc-damped": lambda: gp.GranularCrystal(
+        gp.fcc(A, RHO), gp.LinearContact(2e5, 1.7e5, 1e-3, 2e-3, 0.5, 0.3, 1e-7, 2e-7)
+    ),
 }
 
 
@@ -54,6 +58,9 @@ def test_from_contacts_reproduces_the_law_crystal(name):
     scale = np.abs(law.onsite).max()
     np.testing.assert_allclose(explicit.onsite, law.onsite, rtol=0, atol=1e-12 * scale)
     np.testing.assert_allclose(explicit.offsite, law.offsite, rtol=0, atol=1e-12 * scale)
+    for name in ("damping_onsite", "damping_offsite"):
+        ref = getattr(law, name)
+        np.testing.assert_allclose(getattr(explicit, name), ref, atol=1e-12 * np.abs(ref).max())
     k = np.random.default_rng(3).normal(size=(6, 3)) * np.pi / A
     w = law.omega(k)
     np.testing.assert_allclose(explicit.omega(k), w, rtol=0, atol=1e-12 * w.max())
@@ -279,6 +286,7 @@ BAD_TABLES = {
     "duplicate-reversed": (_duplicate_reversed, "same contact"),
     "k_n-zero": (lambda: _fcc_table(k_n=np.zeros(6)), "positive"),
     "k_s-negative": (lambda: _fcc_table(k_s=-np.ones(6)), "non-negative"),
+    "eta-negative": (lambda: _fcc_table(eta_t=-np.ones(6)), "eta_t .* non-negative"),
     "far-apart": (_far_apart, "do not touch"),
 }
 
@@ -328,3 +336,60 @@ def test_code_that_needs_one_law_refuses_a_table_crystal():
         DiscreteFCC.from_crystal(crystal)
     unstressed = gp.GranularCrystal.from_contacts(atoms, t, prestress=False)
     assert DiscreteFCC.from_crystal(unstressed).k_n == pytest.approx(gp.paper.paper_contact().k_n)
+
+
+def test_from_contacts_with_a_wall_of_its_own_law_matches_the_law_crystal():
+    from granphon.figures.boundaries import monolayer_crystal
+
+    law = monolayer_crystal(substrate=True)
+    explicit = gp.GranularCrystal.from_contacts(law.atoms, table_of(law), walls=law.walls)
+    assert len(explicit.wall_contacts) == len(law.wall_contacts) > 0
+    np.testing.assert_allclose(explicit.onsite, law.onsite, rtol=0, atol=1e-12 * law.onsite.max())
+    np.testing.assert_allclose(explicit.offsite, law.offsite, rtol=0, atol=1e-12 * law.onsite.max())
+
+
+@pytest.mark.filterwarnings("ignore::granphon.MechanismWarning")
+def test_law_crystal_contacts_within_tolerance_use_exact_lever_arms():
+    """A compressed trimer (overlaps 5e-4 of the contact distance, within the detection
+    tolerance 1e-3) of unequal beads: the arms are the lens plane's, so that a rigid
+    rotation costs no energy (with the radii as arms it would cost ~(5e-4)^2 k_s a^2)."""
+    from ase import Atoms
+
+    d = np.array([A, 0.7 * A, 1.2 * A])
+    pos = np.zeros((3, 3))
+    # place bead 2 so that both its contacts overlap by 5e-4 (two sphere intersections)
+    squeeze = 1 - 5e-4
+    pos[1] = [(d[0] + d[1]) / 2 * squeeze, 0, 0]
+    r02, r12 = (d[0] + d[2]) / 2 * squeeze, (d[1] + d[2]) / 2 * squeeze
+    x = (r02**2 - r12**2 + pos[1, 0] ** 2) / (2 * pos[1, 0])
+    pos[2] = [x, np.sqrt(r02**2 - x**2), 0.0]
+    atoms = gp.make_packing(Atoms("X3", positions=pos, cell=10 * A * np.eye(3), pbc=False), d, RHO)
+    crystal = gp.GranularCrystal(atoms, gp.LinearContact(1e5, 8e4, 1.0, 1.0))
+    c = crystal.contacts
+    assert len(c) == 6
+    np.testing.assert_allclose(c.arm_i + c.arm_j, np.linalg.norm(c.vector, axis=1), rtol=1e-15)
+    assert np.abs(c.arm_i - c.r_i).max() > 1e-5 * A
+    W = np.array([0.2, -0.7, 0.4])
+    q = np.hstack([np.cross(W, pos), np.tile(W, (3, 1))]).ravel()
+    energy = 0.5 * q @ stiffness_matrix(crystal) @ q
+    assert abs(energy) < 1e-12 * 1e5 * (A * np.linalg.norm(W)) ** 2
+
+
+def test_contact_title_refuses_a_table_crystal():
+    from granphon.plotting.bands import contact_title
+
+    atoms, t = _fcc_table()
+    with pytest.raises(gp.GranphonError, match="contact table"):
+        contact_title("fcc", gp.GranularCrystal.from_contacts(atoms, t).contact)
+
+
+def test_layer_blocks_of_a_prestressed_table_crystal_are_its_own():
+    """granphon.layers (transfer matrices) rebuilds per-contact blocks: with lever arms
+    and prestress they must be the crystal's, leaving no spurious wall on-site part."""
+    from granphon.layers import _bead_blocks
+
+    atoms, t, _ = compressed_packing(1e-2, 3e-3, 1e-3)
+    crystal = gp.GranularCrystal.from_contacts(atoms, t)
+    H_ii, H_ij, walls = _bead_blocks(crystal, damping=False)
+    np.testing.assert_array_equal(H_ij, crystal.offsite)
+    assert np.abs(walls).max() < 1e-12 * np.abs(crystal.onsite).max()

@@ -7,6 +7,7 @@ import os
 from ..io.output import check_output_paths
 from .boundaries import BOUNDARY_FIGURES, boundary_figures
 from .continuum import CONTINUUM_FIGURES, make_figures
+from .losses import LOSS_FIGURES, loss_figures
 from .paper import (
     DISCRETE_FIGURES,
     HERTZ_FIGURE,
@@ -15,7 +16,9 @@ from .paper import (
     hertz_figure,
     simulation_figures,
 )
+from .substrates import SUBSTRATE_FIGURES, substrate_figures
 from .summary import SUMMARY, summary_table
+from .transmission import TRANSMISSION_FIGURES, transmission_figures
 
 __all__ = ["make_all"]
 
@@ -47,12 +50,18 @@ def make_all(
     from tqdm.auto import tqdm
 
     sims = (*SIMULATION_FIGURES, HERTZ_FIGURE) if simulation else ()
-    names = DISCRETE_FIGURES + CONTINUUM_FIGURES + BOUNDARY_FIGURES + sims
+    groups = (DISCRETE_FIGURES, CONTINUUM_FIGURES, BOUNDARY_FIGURES, LOSS_FIGURES)
+    groups += (SUBSTRATE_FIGURES,)
+    groups += (TRANSMISSION_FIGURES,)
+    names = tuple(name for group in groups for name in group) + tuple(sims)
     summary = check_output_paths([os.path.join(outdir, n) for n in (*names, SUMMARY)], force)[-1]
     steps = [
         lambda: discrete_figures(outdir, force=force),
         lambda: make_figures(outdir, force=force, progress=False),
         lambda: boundary_figures(outdir, force=force),
+        lambda: loss_figures(outdir, force=force),
+        lambda: substrate_figures(outdir, force=force),
+        lambda: transmission_figures(outdir, force=force),
     ]
     if simulation:
         steps.append(lambda: simulation_figures(outdir, force=force))
