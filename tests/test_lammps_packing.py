@@ -129,7 +129,9 @@ def test_lammps_monodisperse_fcc_folds_the_prestressed_one_bead_bands(tmp_path):
 def test_lammps_triclinic_polydisperse_hcp_on_two_mpi_ranks(tmp_path):
     atoms = gp.make_packing(gp.hcp(A, RHO).repeat((3, 3, 2)), None, None)
     atoms.arrays["diameter"] *= 1 + 3e-4 * np.random.default_rng(1).normal(size=len(atoms))
-    relaxed, table = lammps.relax_with_lammps(atoms, GLASS, tmp_path, strain=1e-3, ranks=2)
+    relaxed, table = lammps.relax_with_lammps(
+        atoms, GLASS, tmp_path, strain=1e-3, ranks=2, timeout=300
+    )
     assert "Stopping criterion = force tolerance" in (tmp_path / "log.granphon-packing").read_text()
     np.testing.assert_allclose(relaxed.cell, atoms.cell * (1 - 1e-3), rtol=0, atol=1e-15)
     own = hertz_table(relaxed)

@@ -142,16 +142,18 @@ def relax_with_lammps(
     directory: str | Path,
     strain: float = 1e-4,
     ranks: int = 1,
+    timeout: float | None = None,
     **options: object,
 ) -> tuple[Atoms, dict[str, np.ndarray]]:
     """:func:`~granphon.io.lammps.packing.write_packing`, :func:`run_packing` and
     :func:`read_packing` in one call: the packing compressed by ``strain`` (relative) and
     relaxed in LAMMPS on ``ranks`` MPI ranks, and its contact table (``options`` go to
-    ``write_packing``: ``max_iterations``, ``force_tolerance``, ``timestep`` in s).
+    ``write_packing``: ``max_iterations``, ``force_tolerance``, ``timestep`` in s;
+    ``timeout`` in s bounds an MPI run, :func:`run_packing`).
 
     ``GranularCrystal.from_contacts(*relax_with_lammps(atoms, material, directory))``
     is the crystal of the relaxed packing.
     """
     job = write_packing(atoms, material, directory, strain, **options)
-    run_packing(job, ranks=ranks)
+    run_packing(job, ranks=ranks, timeout=timeout)
     return read_packing(directory, material)
