@@ -6,7 +6,7 @@ standard deviation), then, timed stage by stage:
 
 * packing: the polydisperse diameters;
 * relax: ``granphon.statics.relax`` at the paper's mean contact force (rattlers
-  removed) and its ``.crystal()`` when granphon.statics exists, else the unrelaxed
+  removed) and its ``.crystal()``; with ``--no-relax`` the unrelaxed
   ``GranularCrystal(atoms, HertzMindlin)`` (per-contact stiffness from the radii);
 * matrix: the sparse Gamma-point dynamical matrix (CSR);
 * S(k, omega): 32 wave vectors along x (up to the zone boundary X) x 3 polarisations
@@ -19,6 +19,7 @@ process so far), and the ratio of the end-to-end times 10^5 / 10^4 (goal <= 15; 
 bead counts differ by 10).
 
 Run:  python benchmarks/bench_disorder.py [--beads 10000 100000] [--nk 32] [--steps 200]
+      [--no-relax]
 """
 
 from __future__ import annotations
@@ -31,14 +32,13 @@ import numpy as np
 from timing import best_of
 
 import granphon as gp
+from granphon.build import polydisperse
 from granphon.paper import DENSITY, DIAMETER, STATIC_FORCE, paper_glass
 from granphon.sparse import sparse_dynamical_matrix
 from granphon.spectral import lattice_wavevectors, spectral_measure
+from granphon.statics import pressure_for_force, relax
 
 LAYERS = 64  # layer cells along x: 32 wave vectors up to X
-#: Isotropic pressure of an FCC packing whose 12 contacts per bead carry the paper's
-#: F_N^0: p = z F a / (6 V_bead), V_bead = a^3 / sqrt2, so p = 2 sqrt2 F / a^2 (Pa).
-PAPER_PRESSURE = 2 * np.sqrt(2) * STATIC_FORCE / DIAMETER**2
 
 
 def peak_memory_gib() -> float:
@@ -46,27 +46,14 @@ def peak_memory_gib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20
 
 
-def polydisperse(atoms, spread: float, seed: int = 0):
-    """Diameters with relative standard deviation ``spread`` (granphon.build's when the
-    statics branch is present)."""
-    try:
-        from granphon.build import polydisperse as build_polydisperse
-    except ImportError:
-        out = atoms.copy()
-        rng = np.random.default_rng(seed)
-        out.set_array("diameter", out.arrays["diameter"] * (1 + spread * rng.normal(size=len(out))))
-        return out
-    return build_polydisperse(atoms, spread, seed=seed)
-
-
-def relaxed_crystal(atoms):
-    """The crystal of the relaxed packing, and how it was made."""
+def relaxed_crystal(atoms, relax_it: bool = True):
+    """The crystal of the packing relaxed at the paper's mean contact force (rattlers
+    removed), or with ``relax_it=False`` the unrelaxed network (per-contact Hertz-Mindlin
+    stiffness from the radii), and how it was made."""
     law = paper_glass()
-    try:
-        from granphon.statics import relax
-    except ImportError:
-        return gp.GranularCrystal(atoms, law, tolerance=1e-2), "unrelaxed (no granphon.statics)"
-    eq = relax(atoms, law, PAPER_PRESSURE, rattlers="remove")
+    if not relax_it:
+        return gp.GranularCrystal(atoms, law, tolerance=1e-2), "unrelaxed (--no-relax)"
+    eq = relax(atoms, law, pressure_for_force(atoms, law, STATIC_FORCE), rattlers="remove")
     return eq.crystal(), f"statics.relax, {len(eq.rattlers)} rattlers removed"
 
 
@@ -81,10 +68,10 @@ def run(beads: int, args) -> float:
     ny, nz = cross_section(beads)
     times = {}
     t0 = time.perf_counter()
-    atoms = polydisperse(gp.fcc(DIAMETER, DENSITY).repeat((LAYERS, ny, nz)), args.spread)
+    atoms = polydisperse(gp.fcc(DIAMETER, DENSITY).repeat((LAYERS, ny, nz)), args.spread, seed=0)
     times["packing"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    crystal, how = relaxed_crystal(atoms)
+    crystal, how = relaxed_crystal(atoms, not args.no_relax)
     times["relax + crystal"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     D = sparse_dynamical_matrix(crystal)
@@ -111,6 +98,7 @@ def main():
     parser.add_argument("--nk", type=int, default=32)
     parser.add_argument("--steps", type=int, default=200)
     parser.add_argument("--spread", type=float, default=1e-5)
+    parser.add_argument("--no-relax", action="store_true", help="time the unrelaxed network")
     args = parser.parse_args()
 
     small = gp.GranularCrystal(gp.fcc(DIAMETER, DENSITY).repeat((6, 6, 6)), paper_glass())
