@@ -23,7 +23,6 @@ the forces read back against it to 1e-10).
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import time
 import warnings
@@ -38,7 +37,7 @@ from ...errors import GranphonError, GranphonWarning, check_int, check_positive
 from ...packing import validate_packing
 from .. import check_output_path
 from .coefficients import lammps_number
-from .runtime import INSTALL_HINT, import_lammps, lammps_binary, lammps_env, mpi_launcher
+from .runtime import lammps_binary, lammps_env, mpi_launcher, run_in_process
 
 __all__ = ["PackingJob", "write_packing", "run_packing", "packing_script"]
 
@@ -356,22 +355,6 @@ def _minimization(log: Path) -> tuple[int, str]:
 
 
 def _run_in_process(job: PackingJob) -> None:
-    """Run ``job`` through the ``lammps`` Python module, in its directory."""
-    lammps = import_lammps()
-    cwd = os.getcwd()
-    os.chdir(job.directory)
-    try:
-        try:
-            lmp = lammps.lammps(cmdargs=job.lammps_arguments())
-        except Exception as exc:
-            raise GranphonError(f"LAMMPS could not start: {exc}; {INSTALL_HINT}") from exc
-        try:
-            lmp.file(INPUT)
-        except Exception as exc:
-            raise GranphonError(
-                f"LAMMPS stopped with an error: {exc} (see {job.directory / LOG})"
-            ) from exc
-        finally:
-            lmp.close()
-    finally:
-        os.chdir(cwd)
+    """Run ``job`` through the ``lammps`` Python module, in its directory
+    (:func:`granphon.io.lammps.runtime.run_in_process`)."""
+    run_in_process(job.directory, job.lammps_arguments(), INPUT, LOG)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import subprocess
 import time
 from pathlib import Path
@@ -10,37 +9,15 @@ from pathlib import Path
 from ...errors import GranphonError, check_int
 from .job import INPUT, LOG, SAMPLES, LammpsJob, read_job
 from .readback import LayerSamples, read_layer_samples
-from .runtime import INSTALL_HINT, import_lammps, lammps_binary, lammps_env, mpi_launcher
+from .runtime import lammps_binary, lammps_env, mpi_launcher, run_in_process
 
 __all__ = ["run_lammps"]
 
 
 def _run_in_process(job: LammpsJob) -> None:
-    """Run ``job`` through the ``lammps`` Python module, on one rank.
-
-    Relative paths (the input's ``${dir}`` defaults to ".") resolve against the job's
-    directory: LAMMPS cannot take a path with blanks through a variable.
-    """
-    lammps = import_lammps()
-    cwd = os.getcwd()
-    os.chdir(job.directory)
-    try:
-        try:
-            lmp = lammps.lammps(cmdargs=job.lammps_arguments())
-        except Exception as exc:
-            raise GranphonError(
-                f"LAMMPS could not start: {exc}; reinstall with {INSTALL_HINT}"
-            ) from exc
-        try:
-            lmp.file(INPUT)
-        except Exception as exc:
-            raise GranphonError(
-                f"LAMMPS stopped with an error: {exc} (see {job.directory / LOG})"
-            ) from exc
-        finally:
-            lmp.close()
-    finally:
-        os.chdir(cwd)
+    """Run ``job`` through the ``lammps`` Python module, on one rank, in its directory
+    (:func:`granphon.io.lammps.runtime.run_in_process`)."""
+    run_in_process(job.directory, job.lammps_arguments(), INPUT, LOG)
 
 
 def _run_subprocess(job: LammpsJob, ranks: int, mpirun: str | None, timeout: float | None) -> None:

@@ -23,6 +23,7 @@ __all__ = [
     "lammps_env",
     "lammps_binary",
     "mpi_launcher",
+    "run_in_process",
 ]
 
 #: How to get the optional LAMMPS dependency.
@@ -130,3 +131,33 @@ def mpi_launcher(mpirun: str | None, ranks: int) -> str:
             f"{INSTALL_HINT} or pass mpirun='/path/to/mpirun'"
         )
     return launcher
+
+
+def run_in_process(directory: Path, arguments: list[str], input_name: str, log: str) -> None:
+    """Run the LAMMPS input ``directory / input_name`` through the ``lammps`` Python
+    module, on one rank, with command-line ``arguments``.
+
+    Relative paths (an input's ``${dir}`` defaults to ".") resolve against ``directory``:
+    LAMMPS cannot take a path with blanks through a variable.  A failure is a
+    :class:`~granphon.errors.GranphonError` naming the log ``directory / log``.
+    """
+    lammps = import_lammps()
+    cwd = os.getcwd()
+    os.chdir(directory)
+    try:
+        try:
+            lmp = lammps.lammps(cmdargs=arguments)
+        except Exception as exc:
+            raise GranphonError(
+                f"LAMMPS could not start: {exc}; reinstall with {INSTALL_HINT}"
+            ) from exc
+        try:
+            lmp.file(input_name)
+        except Exception as exc:
+            raise GranphonError(
+                f"LAMMPS stopped with an error: {exc} (see {Path(directory) / log})"
+            ) from exc
+        finally:
+            lmp.close()
+    finally:
+        os.chdir(cwd)
