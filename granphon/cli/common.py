@@ -153,6 +153,19 @@ def add_unit_argument(group, default: str, help: str = "frequency axis") -> None
     )
 
 
+def add_stacking_direction_argument(group, help: str) -> None:
+    """``--direction X Y Z``: the Cartesian stacking direction of a layered run (normal to
+    lattice planes), default 1 0 0."""
+    group.add_argument(
+        "--direction",
+        type=finite(),
+        nargs=3,
+        default=(1.0, 0.0, 0.0),
+        metavar=("X", "Y", "Z"),
+        help=help,
+    )
+
+
 def add_output_arguments(group, out_default: str, data_help: str) -> None:
     """``--out`` (a figure), ``--data`` (described by ``data_help``) and ``--force``."""
     group.add_argument(

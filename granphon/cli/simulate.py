@@ -7,13 +7,14 @@ import argparse
 from .common import (
     add_crystal_arguments,
     add_output_arguments,
+    add_stacking_direction_argument,
     add_unit_argument,
     check_outputs,
     contact_summary,
     crystal_from_args,
 )
 from .crystal import hertz_law
-from .options import finite, positive
+from .options import positive
 
 __all__ = ["Command"]
 
@@ -63,13 +64,8 @@ class Command:
             default=None,
             help="integration step (s); default: chosen from the highest frequency",
         )
-        s.add_argument(
-            "--direction",
-            type=finite(),
-            nargs=3,
-            default=(1.0, 0.0, 0.0),
-            metavar=("X", "Y", "Z"),
-            help="propagation direction (Cartesian), normal to lattice planes",
+        add_stacking_direction_argument(
+            s, "propagation direction (Cartesian), normal to lattice planes"
         )
         s.add_argument(
             "--amplitude",

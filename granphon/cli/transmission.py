@@ -7,13 +7,14 @@ import argparse
 from .common import (
     add_crystal_arguments,
     add_output_arguments,
+    add_stacking_direction_argument,
     add_unit_argument,
     check_outputs,
     contact_summary,
     crystal_from_args,
 )
 from .damping import add_damping_arguments
-from .options import finite, nonnegative, positive
+from .options import nonnegative, positive
 
 __all__ = ["Command"]
 
@@ -59,13 +60,8 @@ class Command:
             choices=list(LEADS),
             help="boundary conditions of the two faces (see the description)",
         )
-        s.add_argument(
-            "--direction",
-            type=finite(),
-            nargs=3,
-            default=(1.0, 0.0, 0.0),
-            metavar=("X", "Y", "Z"),
-            help="stacking direction (Cartesian), normal to lattice planes",
+        add_stacking_direction_argument(
+            s, "stacking direction (Cartesian), normal to lattice planes"
         )
         s.add_argument(
             "--fmin",
