@@ -4,7 +4,7 @@
 on a supercell of the paper's FCC ("layers" orientation, 2 mm glass, x normal to the
 square layers) and linearises the contacts at the paper's mean contact force:
 
-* ``"relaxed"`` (when :mod:`granphon.statics` exists): the static equilibrium of the
+* ``"relaxed"``: the static equilibrium of the
   Hertz network under the isotropic pressure :data:`PAPER_PRESSURE` whose 12 contacts
   per bead carry ``F_N^0 = 2 mN`` on average, rattlers removed,
   ``statics.relax(..., rattlers="remove").crystal()`` (contacts
@@ -90,18 +90,11 @@ class AffineHertz(ContactLaw):
 
 
 def draw_diameters(atoms: Atoms, spread: float, seed: int | None = 0) -> Atoms:
-    """A copy of ``atoms`` with diameters ``a (1 + spread N(0, 1))`` (positions kept);
-    :func:`granphon.build.polydisperse` when it exists."""
-    spread = check_nonnegative("spread", spread)
-    try:
-        from .build import polydisperse  # the statics branch's builder
-    except ImportError:
-        out = atoms.copy()
-        rng = np.random.default_rng(seed)
-        d = out.arrays["diameter"]
-        out.set_array("diameter", d * (1 + spread * rng.normal(size=len(d))))
-        return out
-    return polydisperse(atoms, spread, seed=seed)
+    """A copy of ``atoms`` with diameters spread by ``spread`` (relative standard
+    deviation, positions kept): :func:`granphon.build.polydisperse` (normal)."""
+    from .polydisperse import polydisperse
+
+    return polydisperse(atoms, check_nonnegative("spread", spread), seed=seed)
 
 
 def disordered_fcc(
@@ -120,7 +113,8 @@ def disordered_fcc(
     cells : (int, int, int)
         Repetitions of the "layers" cell along x, y, z.
     method : {"auto", "relaxed", "affine"}
-        Module docstring; ``"auto"``: relaxed when :mod:`granphon.statics` exists.
+        Module docstring; ``"auto"``: relaxed (:func:`granphon.statics.relax`), or the
+        affine network where the lattice packing has no equilibrium.
     seed : int or None
         Random seed of the diameters.
 
@@ -138,22 +132,15 @@ def disordered_fcc(
     law = paper_glass()
     how = "affine"
     if method in ("auto", "relaxed"):
+        from .statics import relax
+
         try:
-            from .statics import relax
-        except ImportError:
-            if method == "relaxed":
-                raise GranphonError(
-                    "method='relaxed' needs granphon.statics (static equilibrium); use "
-                    "method='affine'"
-                ) from None
-        else:
-            try:
-                eq = relax(atoms, law, PAPER_PRESSURE, rattlers="remove")
-                return eq.crystal(), "relaxed"
-            except GranphonError as err:
-                if method == "relaxed" or "does not hold together" not in str(err):
-                    raise
-                how = "affine: no equilibrium"  # the lattice packing falls apart
+            eq = relax(atoms, law, PAPER_PRESSURE, rattlers="remove")
+            return eq.crystal(), "relaxed"
+        except GranphonError as err:
+            if method == "relaxed" or "does not hold together" not in str(err):
+                raise
+            how = "affine: no equilibrium"  # the lattice packing falls apart
     tolerance = min(0.4, max(1e-3, 8 * spread))
     return GranularCrystal(atoms, AffineHertz(law, DIAMETER), tolerance=tolerance), how
 
