@@ -8,8 +8,9 @@ The force and torque of a contact (paper, eqs. ``eqforce`` and ``eqmoment``) are
 with ``delta`` the relative displacement of the contact point and ``theta`` the
 relative rotation.  A contact law (:class:`LinearContact`, :class:`HertzMindlin`)
 supplies ``k_n, k_s`` (N/m) and ``g_b, g_t`` (N m/rad) for each contact, possibly
-depending on the radii of the two beads; :func:`contact_matrices` writes ``K`` and
-``G`` and :func:`contact_blocks` the 6x6 stiffness blocks every other module reads.
+depending on the radii of the two beads; :func:`~granphon.kinematics.contact_matrices`
+writes ``K`` and ``G`` and :func:`~granphon.kinematics.contact_blocks` the 6x6 stiffness
+blocks every other module reads (homed in :mod:`granphon.kinematics`, re-exported here).
 
 Contact kinematics (general form of the paper's eqs. ``eqforce``, ``eqmoment``,
 ``eqmotrot``): degrees of freedom of a bead are ``q = (u_x, u_y, u_z, w_x, w_y, w_z)``
@@ -37,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import GranphonError, check_nonnegative, check_positive
+from .kinematics import contact_blocks, contact_kinematics, contact_matrices, cross_matrix
 from .restitution import check_restitution, restitution_eta_n
 
 __all__ = [
@@ -44,6 +46,7 @@ __all__ = [
     "LinearContact",
     "HertzMindlin",
     "contact_blocks",
+    "contact_kinematics",
     "contact_matrices",
     "cross_matrix",
 ]
@@ -347,104 +350,3 @@ def _finite_array(values: ArrayLike) -> np.ndarray | None:
     except (TypeError, ValueError):
         return None
     return arr if np.all(np.isfinite(arr)) else None
-
-
-# --- contact kinematics: the 6x6 blocks of the law ---------------------------------------
-def cross_matrix(v: ArrayLike) -> np.ndarray:
-    """Matrices ``[v]_x`` with ``[v]_x w = v x w``.
-
-    Parameters
-    ----------
-    v : array_like, shape (..., 3)
-        Vectors (any unit).
-
-    Returns
-    -------
-    ndarray, shape (..., 3, 3)
-        Antisymmetric matrices in the unit of ``v``.
-    """
-    v = np.asarray(v, float)
-    out = np.zeros(v.shape[:-1] + (3, 3))
-    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
-    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
-    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
-    return out
-
-
-def contact_matrices(
-    normal: ArrayLike, k_n: ArrayLike, k_s: ArrayLike, g_b: ArrayLike, g_t: ArrayLike
-) -> tuple[np.ndarray, np.ndarray]:
-    """The force and moment stiffness tensors of contacts (paper, eqs. ``eqforce``,
-    ``eqmoment``): ``K = k_n n n + k_s (1 - n n)``, ``G = g_t n n + g_b (1 - n n)``.
-
-    Parameters
-    ----------
-    normal : array_like, shape (E, 3)
-        Unit contact normals.
-    k_n, k_s : array_like, shape (E,)
-        Normal and sliding stiffness (N/m).
-    g_b, g_t : array_like, shape (E,)
-        Rolling and twisting stiffness (N m/rad).
-
-    Returns
-    -------
-    K : ndarray, shape (E, 3, 3)
-        Force stiffness, N/m.
-    G : ndarray, shape (E, 3, 3)
-        Moment stiffness, N m/rad.
-    """
-    n = np.asarray(normal, float)
-    nn = n[:, :, None] * n[:, None, :]
-    tangential = np.eye(3) - nn
-    k_n, k_s, g_b, g_t = (np.asarray(v, float)[:, None, None] for v in (k_n, k_s, g_b, g_t))
-    return k_n * nn + k_s * tangential, g_t * nn + g_b * tangential
-
-
-def contact_blocks(
-    normal: ArrayLike,
-    r_i: ArrayLike,
-    r_j: ArrayLike,
-    k_n: ArrayLike,
-    k_s: ArrayLike,
-    g_b: ArrayLike,
-    g_t: ArrayLike,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The 6x6 stiffness blocks of contacts, the one place the contact law is written
-    (module docstring: kinematics of eqs. ``eqforce``, ``eqmoment``, ``eqmotrot``).
-
-    Parameters
-    ----------
-    normal : array_like, shape (E, 3)
-        Unit normals from bead ``i`` to bead ``j``.
-    r_i, r_j : array_like, shape (E,)
-        Lever arms (m) to the contact point: the radii for beads that just touch
-        (:func:`granphon.contact_list.lever_arms` with overlap).
-    k_n, k_s, g_b, g_t : array_like, shape (E,)
-        Normal, sliding (N/m), rolling and twisting (N m/rad) stiffness, as in
-        :func:`contact_matrices`.
-
-    Returns
-    -------
-    H_ii, H_ij : ndarray, shape (E, 6, 6)
-        With ``q = (u, w)`` of each bead, the generalised force on bead ``i`` from
-        this contact is ``-(H_ii q_i + H_ij q_j)`` (N and N m).  The blocks of bead
-        ``j`` follow from the reversed contact: ``H_jj = H_ii(-n, r_j, r_i)`` and
-        ``H_ji = H_ij^T``.
-    """
-    n = np.asarray(normal, float)
-    r_i, r_j = np.asarray(r_i, float), np.asarray(r_j, float)
-    K, G = contact_matrices(n, k_n, k_s, g_b, g_t)
-    N = cross_matrix(n)
-    eye = np.eye(3)
-    B_i = np.zeros((len(n), 3, 6))
-    B_j = np.zeros((len(n), 3, 6))
-    B_i[:, :, :3] = -eye
-    B_i[:, :, 3:] = r_i[:, None, None] * N
-    B_j[:, :, :3] = eye
-    B_j[:, :, 3:] = r_j[:, None, None] * N
-    Bt_i = B_i.transpose(0, 2, 1)
-    H_ii = Bt_i @ (K @ B_i)
-    H_ij = Bt_i @ (K @ B_j)
-    H_ii[:, 3:, 3:] += G
-    H_ij[:, 3:, 3:] -= G
-    return H_ii, H_ij

@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 from .contact_list import Contacts
 from .contacts import ContactLaw, LinearContact, contact_blocks
 from .errors import GranphonError
-from .walls import WallContacts
+from .walls import WallContacts, wall_blocks
 
 __all__ = ["WithDashpots", "damping_blocks", "wall_damping_blocks"]
 
@@ -109,6 +109,5 @@ def damping_blocks(
 
 def wall_damping_blocks(wc: WallContacts) -> np.ndarray:
     """On-site damping blocks (W, 6, 6) of bead-wall contacts (N s/m, N s, N m s/rad):
-    the ``H_ii`` of :func:`granphon.contacts.contact_blocks` with the dashpots."""
-    C_ii, _ = contact_blocks(wc.normal, wc.r_i, wc.r_i, wc.eta_n, wc.eta_s, wc.eta_b, wc.eta_t)
-    return C_ii
+    :func:`granphon.walls.wall_blocks` with the dashpots."""
+    return wall_blocks(wc, damping=True)

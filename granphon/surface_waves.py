@@ -40,7 +40,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .contacts import contact_matrices, cross_matrix
+from .contacts import contact_kinematics, contact_matrices
 from .dynamics import as_kpoints
 from .errors import GranphonError
 from .substrate import ElasticHalfSpace, surface_frame
@@ -102,9 +102,7 @@ def substrate_coupling(crystal: GranularCrystal) -> SubstrateCoupling:
     wc = crystal.wall_contacts
     sel = wc.wall == elastic[0]
     K, _ = contact_matrices(wc.normal[sel], wc.k_n[sel], wc.k_s[sel], wc.g_b[sel], wc.g_t[sel])
-    B = np.zeros((int(sel.sum()), 3, 6))
-    B[:, :, :3] = -np.eye(3)
-    B[:, :, 3:] = wc.r_i[sel][:, None, None] * cross_matrix(wc.normal[sel])
+    B, _ = contact_kinematics(wc.normal[sel], wc.r_i[sel], wc.r_i[sel])
     W = np.zeros((crystal.n_beads, 3, 6))
     np.add.at(W, wc.bead[sel], K @ B)
     W = W.transpose(1, 0, 2).reshape(3, -1) / np.sqrt(crystal.mass_vector)

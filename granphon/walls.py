@@ -211,9 +211,11 @@ def find_wall_contacts(
     return WallContacts(bead, wall, normal, r_i, *stiff)
 
 
-def wall_blocks(wc: WallContacts) -> np.ndarray:
-    """On-site force-constant blocks (W, 6, 6) of the bead-wall contacts: the ``H_ii`` of
+def wall_blocks(wc: WallContacts, damping: bool = False) -> np.ndarray:
+    """On-site blocks (W, 6, 6) of the bead-wall contacts: the ``H_ii`` of
     :func:`granphon.contacts.contact_blocks` (which does not depend on the partner's
-    radius)."""
-    H_ii, _ = contact_blocks(wc.normal, wc.r_i, wc.r_i, wc.k_n, wc.k_s, wc.g_b, wc.g_t)
+    radius), of the springs (force constants, N/m, N, N m/rad) or with ``damping`` of the
+    dashpots (N s/m, N s, N m s/rad)."""
+    names = ("eta_n", "eta_s", "eta_b", "eta_t") if damping else ("k_n", "k_s", "g_b", "g_t")
+    H_ii, _ = contact_blocks(wc.normal, wc.r_i, wc.r_i, *(getattr(wc, n) for n in names))
     return H_ii
