@@ -267,12 +267,12 @@ def newton(
 
 def _solve(H: sp.csr_matrix, rhs: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
     """``H^-1 rhs``: direct for small systems, conjugate gradients to relative residual
-    ``rtol`` with a block-Jacobi preconditioner (the inverse 3x3 block of each bead, the
-    strain's 6x6 block) for large ones."""
+    ``rtol`` with a block-Jacobi preconditioner (the inverse 3x3 diagonal blocks: one per
+    bead, and the strain's six rows, when present, as two more) for large ones."""
     if H.shape[0] <= DIRECT_MAX:
         return spsolve(H.tocsc(), rhs)
-    n = H.shape[0]
-    m = n - n % 3 if n % 3 == 0 else n - 6  # bead rows; the 6 strain rows follow
+    n = H.shape[0]  # 3 per moving bead (+ 6 strain rows): a multiple of 3
+    m = n - n % 3 if n % 3 == 0 else n - 6
     idx = np.arange(m).reshape(-1, 3)
     blocks = np.asarray(H[np.repeat(idx, 3, axis=1).ravel(), np.tile(idx, 3).ravel()])
     inv = np.linalg.inv(blocks.reshape(-1, 3, 3) + 1e-300 * np.eye(3))

@@ -57,7 +57,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .blocksolve import PIVOT_CONDITION, solve_rgf, solve_sparse, solve_stack
+from .blocksolve import PIVOT_CONDITION, _apply, solve_rgf, solve_sparse, solve_stack
 from .errors import GranphonError, check_int
 from .layers import LayerBlocks, layer_blocks
 from .leads import lead_modes
@@ -265,10 +265,6 @@ def stack_system(
         incident=incident,
         n_layers=n_layers,
     )
-
-
-def _apply(A: np.ndarray, x: np.ndarray) -> np.ndarray:
-    return np.einsum("wab,wb->wa", A, x)
 
 
 def _layer_damping(system: StackSystem, n: int) -> np.ndarray:

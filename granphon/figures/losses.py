@@ -60,7 +60,6 @@ def _damped_bands_figure(path: str) -> str:
         fontsize="small",
     )
     save_figure(fig, path)
-    plt.close(fig)
     return path
 
 

@@ -62,7 +62,6 @@ def transmission_figures(
         fontsize="medium",
     )
     paths = [save_figure(fig, bands_path)]
-    omega = np.linspace(0.002, 2.0, points) * ref
     fig, axes = plt.subplots(3, 1, figsize=(7.0, 9.6), sharex=True)
     for ax, (exc, title) in zip(axes, _EXCITATIONS.items(), strict=True):
         results = [
