@@ -63,12 +63,6 @@ class LeadModes:
     sigma_left: np.ndarray
     left_transfer: np.ndarray
 
-    @property
-    def right_transfer(self) -> np.ndarray:
-        """``F_R`` (n_omega, s, s): ``q_{l+1} = F_R q_l`` in the right lead."""
-        U = self.forward_vectors
-        return U * self.forward_multiplier[:, None, :] @ np.linalg.inv(U)
-
 
 #: Condition number of the Bloch-wave matrix beyond which two waves are taken to
 #: coalesce (a band edge, zero group velocity) and the lead is evaluated at

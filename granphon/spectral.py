@@ -185,7 +185,7 @@ def plane_wave_probes(
     norm = np.linalg.norm(k, axis=1, keepdims=True)
     k_hat = np.divide(k, norm, out=np.zeros_like(k), where=norm > 0)
     e = np.array([[_polarization(p, kh) for kh in k_hat] for p in pols])  # (pol, nk, 6)
-    weight = np.sqrt(np.stack([crystal.mass, crystal.inertia], 1)).repeat(3, axis=1)  # (n, 6)
+    weight = np.sqrt(crystal.mass_vector).reshape(-1, 6)  # (n, 6): sqrt(m, m, m, I, I, I)
     phase = np.exp(1j * (crystal.atoms.get_positions() @ k.T))  # (n, nk)
     probes = weight[None, None] * e[:, :, None, :] * phase.T[None, :, :, None]  # (pol,nk,n,6)
     probes = probes.reshape(len(pols) * len(k), -1).T
