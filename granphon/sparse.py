@@ -179,7 +179,11 @@ def lowest_modes(
             "finds a few of the lowest modes; use crystal.omega (dense) for all of them"
         )
     top = spectral_bounds(D)[1]
-    w2, vec = eigsh(D, k=want, sigma=-1e-9 * top, which="LM", tol=tol)
+    # a fixed start vector (reproducible) and a wide Krylov space: a k that cuts a
+    # degenerate multiplet (cubic supercells) can stall ARPACK's default iteration
+    v0 = np.random.default_rng(0).normal(size=D.shape[0])
+    ncv = min(D.shape[0] - 1, max(2 * want + 1, 64))
+    w2, vec = eigsh(D, k=want, sigma=-1e-9 * top, which="LM", tol=tol, v0=v0, ncv=ncv)
     order = np.argsort(w2)
     w2, vec = w2[order][drop:], vec[:, order][:, drop:]
     if np.any(w2 < -1e-8 * top):

@@ -56,7 +56,11 @@ def test_thousand_bead_supercell_has_three_zero_modes_at_gamma():
     s = 1 / np.sqrt(crystal.mass_vector)
     K = coo_matrix((data.ravel() * s[rows] * s[cols], (rows, cols)), shape=(6 * n, 6 * n))
     scale = K.diagonal().max()
-    w2 = np.sort(eigsh(K.tocsc(), k=8, sigma=-1e-3 * scale, return_eigenvectors=False))
+    # a fixed start vector and a wide Krylov space: the lowest non-zero level is a
+    # degenerate multiplet that k = 8 cuts, on which ARPACK's random start could stall
+    v0 = np.random.default_rng(0).normal(size=6 * n)
+    w2 = eigsh(K.tocsc(), k=8, sigma=-1e-3 * scale, v0=v0, ncv=64, return_eigenvectors=False)
+    w2 = np.sort(w2)
     assert np.count_nonzero(np.abs(w2) < 1e-9 * scale) == 3, w2 / scale
 
 
