@@ -54,7 +54,8 @@ def relaxed_crystal(atoms, relax_it: bool = True):
     if not relax_it:
         return gp.GranularCrystal(atoms, law, tolerance=1e-2), "unrelaxed (--no-relax)"
     eq = relax(atoms, law, pressure_for_force(atoms, law, STATIC_FORCE), rattlers="remove")
-    return eq.crystal(), f"statics.relax, {len(eq.rattlers)} rattlers removed"
+    how = f"statics.relax, {len(eq.rattlers)} rattlers removed, balance {eq.balance:.1e}"
+    return eq.crystal(), how
 
 
 def cross_section(beads: int) -> tuple[int, int]:

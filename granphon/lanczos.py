@@ -13,8 +13,9 @@ eigenvectors, summing to ``<p|p> = 1``): the spectral measure ``sum_n |<n|p>|^2
 delta(lambda - lambda_n)`` with its first ``2 m`` moments exact.  Cost: ``m`` sparse
 products, linear in the number of beads.
 
-All probes advance together: one product ``D @ V`` with ``V`` the (dim, P) block of
-current Lanczos vectors per step (complex probes: their real and imaginary parts as
+All probes advance together, in blocks (one thread per core, each advancing its own
+blocks): one product ``D @ V`` with ``V`` the (dim, P) block of current Lanczos vectors
+per step (complex probes: their real and imaginary parts as
 columns of one real block, since ``D`` is real).  A probe whose Krylov space is
 exhausted (e.g. an exact eigenvector) stops (``beta`` below ``1e-10 |D p|``): its later
 vectors are zero and carry no weight.  No re-orthogonalisation: the lost orthogonality
@@ -24,6 +25,8 @@ so the measure stays right.
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,6 +78,7 @@ def lanczos_measure(
     steps: int,
     progress: bool = False,
     block: int = BLOCK,
+    workers: int | None = None,
 ) -> LanczosMeasure:
     """``steps`` Lanczos steps for every probe column, advanced together in blocks of
     ``block`` probes (module docstring).
@@ -92,6 +96,9 @@ def lanczos_measure(
     block : int
         Probes per sparse product (memory: three (dim, block) arrays; 8 complex probes,
         16 real columns, is where a CSR product is fastest per column).
+    workers : int, optional
+        Blocks advanced in parallel threads (default: the cores this process may use);
+        each block's recursion is independent, so the result does not depend on it.
 
     Returns
     -------
@@ -107,16 +114,31 @@ def lanczos_measure(
         from tqdm.auto import tqdm
 
         bar = tqdm(total=steps * probes.shape[1], desc="Lanczos", unit="probe-step")
-    alpha, beta = [], []
+    starts = range(0, probes.shape[1], block)
+    workers = _cores() if workers is None else check_int("workers", workers, minimum=1)
+    workers = min(len(starts), workers)
     try:
-        for start in range(0, probes.shape[1], block):
-            a, b = _recursion(matrix, probes[:, start : start + block], steps, bar)
-            alpha.append(a)
-            beta.append(b)
+        with ThreadPoolExecutor(workers) as pool:  # the sparse products release the GIL
+            done = list(
+                pool.map(
+                    lambda start: _recursion(matrix, probes[:, start : start + block], steps, bar),
+                    starts,
+                )
+            )
     finally:
         if bar is not None:
             bar.close()
-    return _gauss_quadrature(np.concatenate(alpha), np.concatenate(beta)[:, :-1])
+    alpha = np.concatenate([a for a, _ in done])
+    beta = np.concatenate([b for _, b in done])
+    return _gauss_quadrature(alpha, beta[:, :-1])
+
+
+def _cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
 
 
 def _recursion(matrix, probes: np.ndarray, steps: int, bar) -> tuple[np.ndarray, np.ndarray]:

@@ -13,9 +13,9 @@ each on a chosen set of *free* beads (the others stay where they are):
    (:func:`scipy.sparse.linalg.spsolve`, or conjugate gradients with a Jacobi
    preconditioner for large packings) and a backtracking line search (on the enthalpy
    while its change is resolvable, then on the residual force), to a residual force of
-   ``1e-12`` of the mean contact force.  One free bead is fixed (a periodic packing can
-   translate freely); a bead that is not held (:mod:`granphon.rattlers`) does not move
-   along its free directions.
+   ``1e-12`` of the mean contact force (``1e-5`` while a bead is not held).  One free
+   bead is fixed (a periodic packing can translate freely); a bead that is not held
+   (:mod:`granphon.rattlers`) does not move along its free directions.
 
 Candidate contacts come from :class:`NeighbourCache`, a Verlet list (surface gap below
 ``margin``) rebuilt whenever the beads may have moved by more than the margin allows.
@@ -46,6 +46,12 @@ __all__ = ["Problem", "NeighbourCache", "lbfgs", "newton", "residual"]
 #: Curvature (in units of a typical bead stiffness) below which a direction of a bead
 #: that is not held counts as free: the Newton step does not move the bead along it.
 LOOSE = 1e-4
+#: Residual force (of the mean contact force) to which :func:`newton` polishes.
+TOL = 1e-12
+#: Residual to which :func:`newton` polishes while some free bead is not held: the
+#: caller then takes such beads out (their contacts no longer push on the others) and
+#: polishes again.
+LOOSE_TOL = 1e-4
 #: Number of variables above which the Newton step uses conjugate gradients.
 DIRECT_MAX = 2000
 
@@ -227,23 +233,33 @@ def newton(
     cache: NeighbourCache,
     x: np.ndarray,
     free: np.ndarray,
-    tol: float = 1e-12,
+    tol: float = TOL,
     maxiter: int = 60,
     progress: bool = False,
 ) -> tuple[np.ndarray, float]:
     """Newton steps on the ``free`` beads (bool (n,)) and the cell, until the residual
-    (:func:`residual`) is below ``tol`` or has not decreased for two steps.  Returns
-    the SI variables and the last residual."""
+    (:func:`residual`) of the held free beads is below ``tol``, or below
+    :data:`LOOSE_TOL` while some free bead is not held (such a bead is frozen along its
+    free directions and its force cannot balance: the caller takes it out and calls
+    again), or until three steps in a row fail to lower the best residual by a tenth (a
+    contact opening and closing from step to step; the best iterate is kept).  Returns
+    the SI variables and their residual (of the held free beads)."""
     s = problem.scale
-    res = residual(problem, cache.get(x), x, free)
-    stalled = 0
+    best, stalled, kept = np.inf, 0, x
     bar = tqdm(total=maxiter, desc="relax (Newton)", disable=not progress, leave=False)
-    for _ in range(maxiter):
-        if res < tol:
-            break
+    for count in range(maxiter + 1):
         net = cache.get(x)
         u, eps = problem.split(x)
         held = held_beads(net, u, eps, pinned=~free) & free
+        res = residual(problem, net, x, held)
+        if res < (tol if held.sum() == free.sum() else max(tol, LOOSE_TOL)) or count == maxiter:
+            break
+        stalled = 0 if res < 0.9 * best else stalled + 1
+        if res < best:
+            best, kept = res, x
+        if stalled >= 3:
+            x, res = kept, best
+            break
         # fix one held bead against the free translation, unless a pinned bead does
         anchor = np.flatnonzero(held)[:1] if not (cache.present & ~free).any() else []
         moving = free.copy()
@@ -255,12 +271,8 @@ def newton(
         fun = _objective(problem, cache, x, dof)
         h0, g = fun(x[dof] / s[dof])
         step = -_solve(H[dof][:, dof], g, rtol=min(1e-3, 1e-2 * res))
-        x, new = _line_search(problem, fun, cache, x, dof, step, (h0, g), free, res)
+        x, _res = _line_search(problem, fun, cache, x, dof, step, (h0, g), held, res)
         bar.update(1)
-        stalled = stalled + 1 if new >= res else 0
-        res = new
-        if stalled >= 2:
-            break
     bar.close()
     return x, res
 

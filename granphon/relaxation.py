@@ -8,10 +8,17 @@
 2. *Rattlers out* (:func:`relax_network`): the beads that are not held
    (:func:`granphon.rattlers.held_beads`) leave the network (``"keep"``, ``"remove"``)
    or are pinned where they are (``"pin"``: they keep their contacts, which push on the
-   others like walls), and the rest settles again, until every moving bead is held.
+   others like walls), and the rest settles again, until every moving bead is held;
+   or, when the last Newton polish had brought the forces within :data:`NEAR` of the
+   mean contact force, the rest is polished again at once (a few rattlers leaving a
+   nearly balanced network disturb it locally: Newton needs a handful of steps where
+   L-BFGS would start over).
 3. *Polish*: Newton steps (:func:`granphon.minimise.newton`) on the held beads and the
-   cell, to a residual force of ``1e-12`` of the mean contact force (and step 2 again
-   if a bead lost its hold).
+   cell, to a residual force of ``1e-12`` of the mean contact force; while a bead is not
+   held (frozen along its free directions, its force cannot balance) only to
+   :data:`~granphon.minimise.LOOSE_TOL`, then step 2 again.  A polish that stalls (a
+   contact opening and closing from step to step) is followed by a settle and a second
+   polish.
 4. *Rattlers back* (``"keep"``): the rattlers return and each minimises the energy of
    its own contacts with everything else fixed (its cage): in a cage with room the
    minimum is zero, no overlap, so the rattler carries no force and the balance of the
@@ -32,8 +39,14 @@ from .rattlers import KICK, held_beads, saddle_beads
 
 __all__ = ["Outcome", "settle", "relax_network", "MAX_ROUNDS"]
 
-#: Most rounds of "take the rattlers out, settle again".
+#: Most rounds of "take the rattlers out, settle (or polish) again".
 MAX_ROUNDS = 20
+#: Residual (of the mean contact force) below which a Newton polish has converged;
+#: above it, the polish is repeated after an L-BFGS settling.
+CONVERGED = 1e-11
+#: Residual of a Newton polish below which, once the rattlers it leaves are taken out,
+#: the rest is polished again at once; above it, the rest settles (L-BFGS) first.
+NEAR = 1e-4
 #: Most rounds of "kick the beads on saddles, settle again" (first settling, and when
 #: the rattlers are put back; once after each removal of rattlers).
 KICKS = 3
@@ -85,15 +98,21 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
     rng = np.random.default_rng(0)
     present, pinned = np.ones(n, bool), np.zeros(n, bool)
     x = settle(problem, cache, problem.start, present, rng, progress, kicks=KICKS)
+    settled = True  # x comes from L-BFGS since the last change of the network
+    res = np.inf  # residual of the last Newton polish
     for _ in range(MAX_ROUNDS):
         u, eps = problem.split(x)
         out = present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
         if not out.any():
-            x, _ = newton(problem, cache, x, present & ~pinned, progress=progress)
+            x, res = newton(problem, cache, x, present & ~pinned, progress=progress)
             u, eps = problem.split(x)
             out = present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
-            if not out.any():
-                break
+            if not out.any() and (res < CONVERGED or settled):
+                break  # balanced (or as balanced as the minimisers get)
+            if not out.any():  # Newton stalled: settle, then polish again
+                x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=0)
+                settled = True
+                continue
         if policy == "pin":
             pinned |= out
         else:
@@ -105,7 +124,10 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
                 "compressed contacts to hold any bead); raise the pressure, compress the "
                 "cell, or lower the size spread"
             )
-        x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=0)
+        settled = res >= NEAR  # near a balance: the rest is polished again at once
+        if settled:  # far from it: the others may rearrange a lot, they settle first
+            x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=0)
+        res = np.inf
     rattlers = pinned if policy == "pin" else ~present
     if policy == "keep" and rattlers.any():
         x = _place_rattlers(problem, cache, x, rattlers, rng, progress)

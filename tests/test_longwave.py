@@ -39,9 +39,11 @@ def test_diamond_gear_modes_give_six_long_wave_branches(direction):
     crystal = diamond_crystal()
     lw = long_wave_branches(crystal, direction)
     assert lw.n_zero == 6
-    # along symmetry axes some gear branches start quadratically (zero slope)
+    # along symmetry axes some gear branches start quadratically (zero slope); there the
+    # finite-difference reference is itself off by O(q) (omega = b q^2 extrapolates to
+    # b q / 3, 4e-3 m/s along (1, 1, 1) here, 1.3e-5 of the fastest branch)
     ref = slopes(crystal, direction)
-    np.testing.assert_allclose(lw.speed, ref, rtol=1e-6, atol=1e-5 * ref.max())
+    np.testing.assert_allclose(lw.speed, ref, rtol=1e-6, atol=3e-5 * ref.max())
     # three branches mainly rotational (gear), three mainly translational
     assert np.sum(lw.translational >= 0.5) >= 2
     assert np.sum(lw.translational < 0.5) >= 2

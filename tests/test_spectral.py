@@ -63,8 +63,11 @@ def test_ordered_supercell_peaks_sit_on_the_bands(ordered, direction):
     for p in range(4):
         for i in range(len(k)):
             carry = measure.weights[p, i] > 1e-8
-            dist = np.abs(measure.omega[p, i][carry][:, None] - bands[i][None, :]).min(axis=1)
-            assert dist.max() <= 1e-9 * top
+            # in omega^2, where Lanczos is exact to round-off of |D| (omega = sqrt(theta)
+            # of a zero mode is round-off^(1/2), 1e-9 of the top band or more)
+            theta = measure.omega[p, i][carry] ** 2
+            dist = np.abs(theta[:, None] - bands[i][None, :] ** 2).min(axis=1)
+            assert dist.max() <= 1e-9 * top**2
             peak = grid[np.argmax(S[p, i])]
             assert np.abs(bands[i] - peak).min() <= eta
 
@@ -89,6 +92,20 @@ def test_an_exact_eigenvector_gives_a_single_peak(mass_disordered):
     best = np.argmax(m.weights, axis=1)
     assert np.all(m.weights.max(axis=1) > 1 - 1e-10)
     np.testing.assert_allclose(m.eigenvalues[[0, 1, 2], best], w2[[10, 200, 400]], rtol=1e-9)
+
+
+def test_parallel_blocks_give_the_serial_measure(mass_disordered):
+    """Blocks advanced in two threads give the measure of one thread, probe by probe
+    (each probe's recursion is its own; a mix-up of blocks would reorder them)."""
+    D = sparse_dynamical_matrix(mass_disordered)
+    k = lattice_wavevectors(mass_disordered, [1, 0, 0], 5)
+    probes = plane_wave_probes(mass_disordered, k, ["L", "T", "R"])  # 15 probes: 4 blocks
+    serial = lanczos_measure(D, probes, 30, block=4, workers=1)
+    parallel = lanczos_measure(D, probes, 30, block=4, workers=2)
+    np.testing.assert_array_equal(parallel.alpha, serial.alpha)
+    np.testing.assert_array_equal(parallel.beta, serial.beta)
+    single = lanczos_measure(D, probes[:, 13:14], 30)  # one probe on its own
+    np.testing.assert_allclose(serial.alpha[13], single.alpha[0], rtol=1e-12)
 
 
 def test_lanczos_equals_the_exact_spectral_function(mass_disordered):

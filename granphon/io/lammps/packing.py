@@ -23,7 +23,6 @@ the forces read back against it to 1e-10).
 from __future__ import annotations
 
 import json
-import subprocess
 import time
 import warnings
 from dataclasses import asdict, dataclass, replace
@@ -37,7 +36,7 @@ from ...errors import GranphonError, GranphonWarning, check_int, check_positive
 from ...packing import validate_packing
 from .. import check_output_path
 from .coefficients import lammps_number
-from .runtime import lammps_binary, lammps_env, mpi_launcher, run_in_process
+from .runtime import run_in_process, run_subprocess
 
 __all__ = ["PackingJob", "write_packing", "run_packing", "packing_script"]
 
@@ -316,18 +315,7 @@ def run_packing(
     if in_process:
         _run_in_process(job)
     else:
-        launcher = {"mpirun": mpi_launcher(mpirun, ranks)} if ranks > 1 else {}
-        cmd = job.command(ranks, lmp=lammps_binary(), **launcher)
-        try:
-            proc = subprocess.run(
-                cmd, cwd=job.directory, env=lammps_env(), capture_output=True, text=True,
-                timeout=timeout,
-            )  # fmt: skip
-        except subprocess.TimeoutExpired:
-            raise GranphonError(f"LAMMPS did not finish within {timeout} s") from None
-        if proc.returncode != 0:
-            tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
-            raise GranphonError(f"LAMMPS failed (exit {proc.returncode}): {' | '.join(tail)}")
+        run_subprocess(job, ranks, mpirun, timeout, LOG, "raise the timeout or use more ranks")
     elapsed = time.perf_counter() - start
     iterations, criterion = _minimization(job.directory / LOG)
     converged = criterion == "force tolerance"

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import subprocess
 import time
 from pathlib import Path
 
 from ...errors import GranphonError, check_int
 from .job import INPUT, LOG, SAMPLES, LammpsJob, read_job
 from .readback import LayerSamples, read_layer_samples
-from .runtime import lammps_binary, lammps_env, mpi_launcher, run_in_process
+from .runtime import run_in_process, run_subprocess
 
 __all__ = ["run_lammps"]
 
@@ -18,32 +17,6 @@ def _run_in_process(job: LammpsJob) -> None:
     """Run ``job`` through the ``lammps`` Python module, on one rank, in its directory
     (:func:`granphon.io.lammps.runtime.run_in_process`)."""
     run_in_process(job.directory, job.lammps_arguments(), INPUT, LOG)
-
-
-def _run_subprocess(job: LammpsJob, ranks: int, mpirun: str | None, timeout: float | None) -> None:
-    """Run ``job.command(ranks)`` with the wheel's ``lmp`` (and an MPI launcher)."""
-    launcher = {"mpirun": mpi_launcher(mpirun, ranks)} if ranks > 1 else {}
-    cmd = job.command(ranks, lmp=lammps_binary(), **launcher)
-    try:
-        proc = subprocess.run(
-            cmd,
-            cwd=job.directory,
-            env=lammps_env(),
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-        )
-    except subprocess.TimeoutExpired:
-        raise GranphonError(
-            f"LAMMPS did not finish within {timeout} s: raise the "
-            "timeout or shorten the run (n_samples)"
-        ) from None
-    if proc.returncode != 0:
-        tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
-        raise GranphonError(
-            f"LAMMPS failed (exit {proc.returncode}): {' | '.join(tail)} "
-            f"(see {job.directory / LOG})"
-        )
 
 
 def run_lammps(
@@ -89,7 +62,8 @@ def run_lammps(
     if in_process:
         _run_in_process(job)
     else:
-        _run_subprocess(job, ranks, mpirun, timeout)
+        hint = "raise the timeout or shorten the run (n_samples)"
+        run_subprocess(job, ranks, mpirun, timeout, LOG, hint)
     elapsed = time.perf_counter() - start
     samples = read_layer_samples(job.directory)
     samples.elapsed = elapsed

@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import os
 import shutil
+import subprocess
 from pathlib import Path
 from types import ModuleType
+from typing import Protocol
 
 from ...errors import GranphonError
 
@@ -24,6 +26,7 @@ __all__ = [
     "lammps_binary",
     "mpi_launcher",
     "run_in_process",
+    "run_subprocess",
 ]
 
 #: How to get the optional LAMMPS dependency.
@@ -161,3 +164,33 @@ def run_in_process(directory: Path, arguments: list[str], input_name: str, log: 
             lmp.close()
     finally:
         os.chdir(cwd)
+
+
+class _Job(Protocol):
+    directory: Path
+
+    def command(self, ranks: int = 1, lmp: str = "lmp", mpirun: str = "mpirun") -> list[str]: ...
+
+
+def run_subprocess(
+    job: _Job, ranks: int, mpirun: str | None, timeout: float | None, log: str, hint: str
+) -> None:
+    """Run ``job.command(ranks)`` with the wheel's ``lmp`` (and an MPI launcher when
+    ``ranks > 1``) in ``job.directory``, at most ``timeout`` s; a timeout (message ending
+    in ``hint``, what to change) or a non-zero exit (the last lines of the output, and
+    the ``log`` file to read) raises :class:`~granphon.errors.GranphonError`."""
+    launcher = {"mpirun": mpi_launcher(mpirun, ranks)} if ranks > 1 else {}
+    cmd = job.command(ranks, lmp=lammps_binary(), **launcher)
+    try:
+        proc = subprocess.run(
+            cmd, cwd=job.directory, env=lammps_env(), capture_output=True, text=True,
+            timeout=timeout,
+        )  # fmt: skip
+    except subprocess.TimeoutExpired:
+        raise GranphonError(f"LAMMPS did not finish within {timeout} s: {hint}") from None
+    if proc.returncode != 0:
+        tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
+        raise GranphonError(
+            f"LAMMPS failed (exit {proc.returncode}): {' | '.join(tail)} "
+            f"(see {Path(job.directory) / log})"
+        )
