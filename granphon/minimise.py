@@ -13,7 +13,7 @@ each on a chosen set of *free* beads (the others stay where they are):
    (:func:`scipy.sparse.linalg.spsolve`, or conjugate gradients with a Jacobi
    preconditioner for large packings) and a backtracking line search (on the enthalpy
    while its change is resolvable, then on the residual force), to a residual force of
-   ``1e-12`` of the mean contact force (``1e-5`` while a bead is not held).  One free
+   ``1e-12`` of the mean contact force (``1e-4`` while a bead is not held).  One free
    bead is fixed (a periodic packing can translate freely); a bead that is not held
    (:mod:`granphon.rattlers`) does not move along its free directions.
 
@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import minimize
-from scipy.sparse.linalg import cg, spsolve
+from scipy.sparse.linalg import LinearOperator, cg, spsolve
 from tqdm.auto import tqdm
 
 from .hertz_network import (
@@ -265,34 +265,58 @@ def newton(
         moving = free.copy()
         moving[anchor] = False
         dof = problem.dofs(moving)
-        H = hessian(net, u, eps, problem.pressure or 0.0)
-        H = (H.multiply(s[:, None]).multiply(s[None, :]) / (problem.force * problem.length)).tocsr()
-        H = H + _loose_correction(problem, H, free & ~held)
+        H = _scaled(problem, hessian(net, u, eps, problem.pressure or 0.0))
+        if (free & ~held).any():
+            H = H + _loose_correction(problem, H, free & ~held)
         fun = _objective(problem, cache, x, dof)
         h0, g = fun(x[dof] / s[dof])
-        step = -_solve(H[dof][:, dof], g, rtol=min(1e-3, 1e-2 * res))
+        step = -_solve(H, dof, g, rtol=min(1e-3, 1e-2 * res))
         x, _res = _line_search(problem, fun, cache, x, dof, step, (h0, g), held, res)
         bar.update(1)
     bar.close()
     return x, res
 
 
-def _solve(H: sp.csr_matrix, rhs: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
-    """``H^-1 rhs``: direct for small systems, conjugate gradients to relative residual
-    ``rtol`` with a block-Jacobi preconditioner (the inverse 3x3 diagonal blocks: one per
-    bead, and the strain's six rows, when present, as two more) for large ones."""
-    if H.shape[0] <= DIRECT_MAX:
-        return spsolve(H.tocsc(), rhs)
-    n = H.shape[0]  # 3 per moving bead (+ 6 strain rows): a multiple of 3
-    m = n - n % 3 if n % 3 == 0 else n - 6
-    idx = np.arange(m).reshape(-1, 3)
+def _scaled(problem: Problem, H: sp.csr_matrix) -> sp.csr_matrix:
+    """The SI Hessian ``H`` in the scaled variables (``s_a s_b H_ab / (force length)``,
+    :attr:`Problem.scale`), in place: ``length / force`` throughout, and the strain rows
+    and columns once more by ``strain_scale / length`` each."""
+    H = H.tocsr()
+    H.data *= problem.length / problem.force
+    if problem.pressure is not None:
+        n3, ratio = 3 * problem.n_beads, problem.strain_scale / problem.length
+        H.data[H.indptr[n3] :] *= ratio
+        H.data[H.indices >= n3] *= ratio
+    return H
+
+
+def _solve(H: sp.csr_matrix, dof: np.ndarray, rhs: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
+    """``H_dd^-1 rhs`` on the variables ``dof`` of ``H`` (the others held fixed): direct
+    for small systems, else conjugate gradients to relative residual ``rtol`` with a
+    block-Jacobi preconditioner (the inverse 3x3 diagonal blocks: one per bead, and the
+    strain's six rows, when present, as two more), on ``H`` itself with the fixed
+    variables gathered out of each product (no sliced copy of ``H``)."""
+    if len(dof) <= DIRECT_MAX:
+        return spsolve(H[dof][:, dof].tocsc(), rhs)
+    size = H.shape[0]  # 3 per bead (+ 6 strain rows): a multiple of 3
+    idx = np.arange(size).reshape(-1, 3)
     blocks = np.asarray(H[np.repeat(idx, 3, axis=1).ravel(), np.tile(idx, 3).ravel()])
-    inv = np.linalg.inv(blocks.reshape(-1, 3, 3) + 1e-300 * np.eye(3))
-    nb = m // 3
-    bead_part = sp.bsr_matrix((inv, np.arange(nb), np.arange(nb + 1)), shape=(m, m))
-    tail = sp.csr_matrix(np.linalg.inv(H[m:, m:].toarray()) if m < n else (0, 0))
-    pre = sp.block_diag([bead_part, tail], format="csr")
-    out, _ = cg(H, rhs, M=pre, rtol=rtol, maxiter=20000)
+    blocks = blocks.reshape(-1, 3, 3)
+    fixed = np.ones(size, bool)
+    fixed[dof] = False
+    blocks[fixed[::3]] = np.eye(3)  # (a pinned rattler's block may be singular)
+    inv = np.linalg.inv(blocks + 1e-300 * np.eye(3))
+    pre = sp.bsr_matrix((inv, np.arange(len(idx)), np.arange(len(idx) + 1)), shape=H.shape)
+
+    def gathered(matrix):
+        def product(v: np.ndarray) -> np.ndarray:
+            full = np.zeros(size)
+            full[dof] = np.ravel(v)
+            return (matrix @ full)[dof]
+
+        return LinearOperator((len(dof), len(dof)), matvec=product, dtype=float)
+
+    out, _ = cg(gathered(H), rhs, M=gathered(pre), rtol=rtol, maxiter=20000)
     return out
 
 

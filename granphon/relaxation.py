@@ -3,12 +3,13 @@
 1. *Settle* (:func:`settle`): L-BFGS-B on every bead and the cell
    (:func:`granphon.minimise.lbfgs`); beads left on a saddle (squeezed between opposite
    contacts, or in a plane of contacts, :func:`granphon.rattlers.saddle_beads`) are
-   moved off it by :data:`~granphon.rattlers.KICK` overlaps and the minimisation
-   repeated, until none is left.
+   moved off it by :data:`~granphon.rattlers.KICK` overlaps and, with their neighbours
+   (everything else fixed, :func:`settle_near`), settle again, until none is left.
 2. *Rattlers out* (:func:`relax_network`): the beads that are not held
    (:func:`granphon.rattlers.held_beads`) leave the network (``"keep"``, ``"remove"``)
    or are pinned where they are (``"pin"``: they keep their contacts, which push on the
-   others like walls), and the rest settles again, until every moving bead is held;
+   others like walls), and their neighbours settle again (:func:`settle_near`), until
+   every moving bead is held;
    or, when the last Newton polish had brought the forces within :data:`NEAR` of the
    mean contact force, the rest is polished again at once (a few rattlers leaving a
    nearly balanced network disturb it locally: Newton needs a handful of steps where
@@ -37,13 +38,21 @@ from .errors import GranphonError
 from .minimise import NeighbourCache, Problem, lbfgs, newton
 from .rattlers import KICK, held_beads, saddle_beads
 
-__all__ = ["Outcome", "settle", "relax_network", "MAX_ROUNDS"]
+__all__ = ["Outcome", "settle", "settle_near", "relax_network", "MAX_ROUNDS"]
 
 #: Most rounds of "take the rattlers out, settle (or polish) again".
 MAX_ROUNDS = 20
 #: Residual (of the mean contact force) below which a Newton polish has converged;
 #: above it, the polish is repeated after an L-BFGS settling.
 CONVERGED = 1e-11
+#: Largest fraction of the free beads that :func:`settle_near` settles alone; above it,
+#: or with at most :data:`SMALL` free beads (where settling all costs little), all of
+#: them settle.
+LOCAL = 0.25
+SMALL = 1000
+#: Most L-BFGS iterations of a local settling (it only needs to come near: held at its
+#: rim, it creeps on for thousands of iterations before its enthalpy stalls).
+LOCAL_ITERATIONS = 300
 #: Residual of a Newton polish below which, once the rattlers it leaves are taken out,
 #: the rest is polished again at once; above it, the rest settles (L-BFGS) first.
 NEAR = 1e-4
@@ -74,11 +83,17 @@ def settle(
     cell: bool = True,
     gtol: float = 1e-9,
     kicks: int = 0,
+    around: np.ndarray | None = None,
 ) -> np.ndarray:
-    """L-BFGS-B on the ``free`` beads (and the cell if ``cell``), kicking beads off
-    saddles up to ``kicks`` times."""
-    for _ in range(kicks + 1):
+    """L-BFGS-B on the ``free`` beads (and the cell if ``cell``), or only ``around``
+    (bool (n,)) the given beads (:func:`settle_near`), kicking beads off saddles up to
+    ``kicks`` times (after each kick, the kicked beads and their neighbours settle
+    again)."""
+    if around is None:
         x = lbfgs(problem, cache, x, free, cell=cell, gtol=gtol, progress=progress)
+    else:
+        x = settle_near(problem, cache, x, around, free, gtol, progress, cell)
+    for attempt in range(kicks + 1):
         u, eps = problem.split(x)
         net = cache.get(x)
         loose = free & ~held_beads(net, u, eps, pinned=~free & cache.present)
@@ -88,7 +103,46 @@ def settle(
         sign = rng.choice([-1.0, 1.0], int(saddle.sum()))
         moves = x[: 3 * problem.n_beads].reshape(-1, 3)
         moves[saddle] += KICK * problem.length * sign[:, None] * direction[saddle]
+        if attempt < kicks:
+            x = settle_near(problem, cache, x, saddle, free, gtol, progress, cell)
     return x
+
+
+def settle_near(
+    problem: Problem,
+    cache: NeighbourCache,
+    x: np.ndarray,
+    beads: np.ndarray,
+    free: np.ndarray,
+    gtol: float = 1e-9,
+    progress: bool = False,
+    cell: bool = True,
+) -> np.ndarray:
+    """L-BFGS-B on ``beads`` (bool (n,)) and their candidate-contact partners, of the
+    ``free`` ones, everything else (and the cell) fixed: after a local change (beads
+    kicked off saddles, rattlers taken out) only the neighbourhood moves much, and the
+    Newton polish that follows moves the rest.  Where the neighbourhood is more than
+    :data:`LOCAL` of the free beads, or the packing small (:data:`SMALL`), every free bead
+    settles (and the cell if ``cell``), as it costs little more."""
+    local = neighbourhood(cache, x, beads) & free
+    if free.sum() <= SMALL or local.sum() > LOCAL * free.sum():
+        return lbfgs(problem, cache, x, free, cell=cell, gtol=gtol, progress=progress)
+    if not local.any():
+        return x
+    present, focus = cache.present, cache.focus
+    cache.select(present, focus=local)
+    x = lbfgs(problem, cache, x, local, False, gtol, LOCAL_ITERATIONS, progress)
+    cache.select(present, focus)
+    return x
+
+
+def neighbourhood(cache: NeighbourCache, x: np.ndarray, beads: np.ndarray) -> np.ndarray:
+    """``beads`` (bool (n,)) and their partners in the candidate contacts at ``x``."""
+    net = cache.get(x)
+    touch = beads[net.i] | beads[net.j]
+    near = beads.copy()
+    near[net.i[touch]] = near[net.j[touch]] = True
+    return near
 
 
 def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outcome:
@@ -113,6 +167,7 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
                 x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=0)
                 settled = True
                 continue
+        around = neighbourhood(cache, x, out)  # before the rattlers' contacts go
         if policy == "pin":
             pinned |= out
         else:
@@ -125,8 +180,8 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
                 "cell, or lower the size spread"
             )
         settled = res >= NEAR  # near a balance: the rest is polished again at once
-        if settled:  # far from it: the others may rearrange a lot, they settle first
-            x = settle(problem, cache, x, present & ~pinned, rng, progress, kicks=0)
+        if settled:  # far from it: the rattlers' neighbours settle first
+            x = settle(problem, cache, x, present & ~pinned, rng, progress, around=around)
         res = np.inf
     rattlers = pinned if policy == "pin" else ~present
     if policy == "keep" and rattlers.any():

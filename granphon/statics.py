@@ -40,6 +40,7 @@ beads, to the overlap's ``1e-5``).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,7 +48,7 @@ from ase import Atoms
 from scipy.optimize import brentq
 
 from .contacts import HertzMindlin
-from .errors import GranphonError, check_positive
+from .errors import GranphonError, GranphonWarning, check_positive
 from .hertz_network import Network, contact_state, make_network, strain_matrix
 from .minimise import Problem
 from .packing import validate_packing
@@ -59,6 +60,9 @@ __all__ = ["Equilibrium", "relax", "pressure_for_force", "RATTLER_POLICIES", "MA
 RATTLER_POLICIES = ("keep", "pin", "remove")
 #: Skin of the candidate contact list, in units of the mean bead diameter.
 MARGIN = 0.2
+#: Force balance (of the mean contact force) above which :func:`relax` warns that its
+#: result is not an equilibrium.
+UNBALANCED = 1e-9
 
 
 @dataclass(frozen=True)
@@ -277,11 +281,28 @@ def relax(
     GranphonError
         Not a 3D-periodic packing; ``material`` not a HertzMindlin; a pressure that is
         not positive; an unknown ``rattlers``; a fixed cell where no beads overlap.
+
+    Warns
+    -----
+    GranphonWarning
+        The forces did not balance to :data:`UNBALANCED` of the mean contact force (a
+        nearly isostatic packing where the minimisers stall): ``Equilibrium.balance``
+        says by how much.
     """
     pressure = _check_inputs(atoms, material, pressure, rattlers)
     problem = _start(atoms, material, pressure)
     outcome = relax_network(problem, rattlers, progress)
-    return _equilibrium(atoms, problem, outcome, material, rattlers == "remove")
+    eq = _equilibrium(atoms, problem, outcome, material, rattlers == "remove")
+    if eq.balance > UNBALANCED:
+        warnings.warn(
+            f"the relaxation did not balance the forces: the largest net force on a bead is "
+            f"{eq.balance:.2g} of the mean contact force (it polishes to 1e-12): this is not "
+            "an equilibrium; lower the size spread, raise the pressure, or use "
+            "rattlers='remove'",
+            GranphonWarning,
+            stacklevel=2,
+        )
+    return eq
 
 
 def _relaxed_atoms(atoms: Atoms, problem: Problem, x: np.ndarray) -> Atoms:
