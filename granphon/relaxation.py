@@ -35,10 +35,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import GranphonError
+from .hertz_network import enthalpy_gradient
 from .minimise import NeighbourCache, Problem, lbfgs, newton
 from .rattlers import KICK, held_beads, saddle_beads
 
-__all__ = ["Outcome", "settle", "settle_near", "relax_network", "MAX_ROUNDS"]
+__all__ = ["Outcome", "settle", "settle_near", "untangle", "relax_network", "MAX_ROUNDS"]
 
 #: Most rounds of "take the rattlers out, settle (or polish) again".
 MAX_ROUNDS = 20
@@ -127,13 +128,36 @@ def settle_near(
     local = neighbourhood(cache, x, beads) & free
     if free.sum() <= SMALL or local.sum() > LOCAL * free.sum():
         return lbfgs(problem, cache, x, free, cell=cell, gtol=gtol, progress=progress)
+    return _settle_local(problem, cache, x, local, gtol, LOCAL_ITERATIONS, progress)
+
+
+def _settle_local(problem, cache, x, local, gtol, maxiter, progress):
+    """L-BFGS-B on the ``local`` beads alone (their contacts only; the rest and the cell
+    fixed)."""
     if not local.any():
         return x
     present, focus = cache.present, cache.focus
     cache.select(present, focus=local)
-    x = lbfgs(problem, cache, x, local, False, gtol, LOCAL_ITERATIONS, progress)
+    x = lbfgs(problem, cache, x, local, False, gtol, maxiter, progress)
     cache.select(present, focus)
     return x
+
+
+def untangle(
+    problem: Problem, cache: NeighbourCache, x: np.ndarray, free: np.ndarray, progress: bool
+) -> np.ndarray:
+    """After a Newton polish that stalled (a contact on the verge, opening and closing
+    from step to step): the beads that carry the residual force (above ``1e-2`` of the
+    largest) and their neighbours settle on their own to ``1e-13`` of the mean contact
+    force.  A small local enthalpy keeps its digits where the whole packing's is lost in
+    round-off, and quasi-Newton steps do not cycle at the contact's kink."""
+    net = cache.get(x)
+    u, eps = problem.split(x)
+    _, gu, _ = enthalpy_gradient(net, u, eps, problem.pressure or 0.0)
+    force = np.linalg.norm(gu, axis=1) * free
+    worst = force > 1e-2 * force.max()
+    local = neighbourhood(cache, x, worst) & free
+    return _settle_local(problem, cache, x, local, 1e-13, 10 * LOCAL_ITERATIONS, progress)
 
 
 def neighbourhood(cache: NeighbourCache, x: np.ndarray, beads: np.ndarray) -> np.ndarray:
@@ -153,6 +177,7 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
     present, pinned = np.ones(n, bool), np.zeros(n, bool)
     x = settle(problem, cache, problem.start, present, rng, progress, kicks=KICKS)
     settled = True  # x comes from L-BFGS since the last change of the network
+    untangled = False  # the beads of a stalled polish settled since that change
     res = np.inf  # residual of the last Newton polish
     for _ in range(MAX_ROUNDS):
         u, eps = problem.split(x)
@@ -161,6 +186,9 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
             x, res = newton(problem, cache, x, present & ~pinned, progress=progress)
             u, eps = problem.split(x)
             out = present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
+            if not out.any() and res >= CONVERGED and not untangled:
+                x, untangled = untangle(problem, cache, x, present & ~pinned, progress), True
+                continue  # and polish again
             if not out.any() and (res < CONVERGED or settled):
                 break  # balanced (or as balanced as the minimisers get)
             if not out.any():  # Newton stalled: settle, then polish again
@@ -179,6 +207,7 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
                 "compressed contacts to hold any bead); raise the pressure, compress the "
                 "cell, or lower the size spread"
             )
+        untangled = False
         settled = res >= NEAR  # near a balance: the rest is polished again at once
         if settled:  # far from it: the rattlers' neighbours settle first
             x = settle(problem, cache, x, present & ~pinned, rng, progress, around=around)
