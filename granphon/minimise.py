@@ -271,7 +271,7 @@ def newton(
         fun = _objective(problem, cache, x, dof)
         h0, g = fun(x[dof] / s[dof])
         step = -_solve(H, dof, g, rtol=min(1e-3, 1e-2 * res))
-        x, _res = _line_search(problem, fun, cache, x, dof, step, (h0, g), held, res)
+        x = _line_search(problem, fun, cache, x, dof, step, (h0, g), held, res)[0]
         bar.update(1)
     bar.close()
     return x, res

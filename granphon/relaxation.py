@@ -18,8 +18,9 @@
    cell, to a residual force of ``1e-12`` of the mean contact force; while a bead is not
    held (frozen along its free directions, its force cannot balance) only to
    :data:`~granphon.minimise.LOOSE_TOL`, then step 2 again.  A polish that stalls (a
-   contact opening and closing from step to step) is followed by a settle and a second
-   polish.
+   contact opening and closing from step to step) is followed by :func:`untangle` (the
+   beads that carry the residual settle on their own) and, if that is not enough, a
+   settle of all, each with a second polish.
 4. *Rattlers back* (``"keep"``): the rattlers return and each minimises the energy of
    its own contacts with everything else fixed (its cage): in a cage with room the
    minimum is zero, no overlap, so the rattler carries no force and the balance of the
