@@ -170,6 +170,12 @@ def neighbourhood(cache: NeighbourCache, x: np.ndarray, beads: np.ndarray) -> np
     return near
 
 
+def _unheld(problem, cache, x, present, pinned) -> np.ndarray:
+    """The beads of the packing, not pinned, that the network at ``x`` does not hold."""
+    u, eps = problem.split(x)
+    return present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
+
+
 def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outcome:
     """Steps 1-4 of the module docstring for the rattler policy ``policy``."""
     n = problem.n_beads
@@ -181,12 +187,10 @@ def relax_network(problem: Problem, policy: str, progress: bool = False) -> Outc
     untangled = False  # the beads of a stalled polish settled since that change
     res = np.inf  # residual of the last Newton polish
     for _ in range(MAX_ROUNDS):
-        u, eps = problem.split(x)
-        out = present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
+        out = _unheld(problem, cache, x, present, pinned)
         if not out.any():
             x, res = newton(problem, cache, x, present & ~pinned, progress=progress)
-            u, eps = problem.split(x)
-            out = present & ~pinned & ~held_beads(cache.get(x), u, eps, pinned=pinned)
+            out = _unheld(problem, cache, x, present, pinned)
             if not out.any() and res >= CONVERGED and not untangled:
                 x, untangled = untangle(problem, cache, x, present & ~pinned, progress), True
                 continue  # and polish again
